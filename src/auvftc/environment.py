@@ -62,6 +62,7 @@ from typing import Literal, Protocol, runtime_checkable
 import numpy as np
 
 from auvftc.rotations import inertial_to_body_force
+from auvftc.streams import NormalBlocks, generators
 
 __all__ = [
     "Current",
@@ -329,9 +330,11 @@ class GaussMarkovCurrent:
     fixed. With ``direction_sigma = 0`` (default) the direction is constant.
 
     Randomness comes only from the generator passed to :meth:`reset`; per
-    update the amplitude draws ``batch_shape`` normals, then (if enabled) the
-    direction draws ``batch_shape`` normals. Every element of the batch is an
-    independent stream.
+    update the amplitude draws ``batch_shape`` normals from it, and (if enabled)
+    the direction draws ``batch_shape`` normals from a child spawned from it.
+    Every element of the batch is an independent stream; with a list of
+    generators (one per run) run i draws only from generator i, so it gets the
+    same current alone or inside any batch (`auvftc.streams`).
 
     Parameters
     ----------
@@ -356,6 +359,9 @@ class GaussMarkovCurrent:
     direction_tau : float, optional
         Time constant of β_c (s), > 0. Default 100 s [placeholder].
     """
+
+    #: merged-batch parameters are (B,) arrays (scenario.batch): V_c is one number per run
+    batch_rank = 0
 
     def __init__(
         self,
@@ -436,10 +442,16 @@ class GaussMarkovCurrent:
         ``rng`` is kept and used for every later draw (it is not copied or reseeded).
         """
         t0 = _float("t0", t0)
-        if not isinstance(rng, np.random.Generator):
-            raise ValueError(f"rng: must be a numpy.random.Generator, got {type(rng).__name__}")
         self.batch_shape = _batch_shape(batch_shape)
+        rng = generators(rng, self.batch_shape)
         self._rng = rng
+        # amplitude noise from the generator itself, direction noise from a spawned child
+        # (Generator.spawn does not advance the parent); per-run lists do the same per run
+        self._xi = NormalBlocks(rng, self.batch_shape)
+        self._xi_b = None
+        if np.any(self.direction_sigma > 0.0):
+            child = rng.spawn(1)[0] if isinstance(rng, np.random.Generator) else [g.spawn(1)[0] for g in rng]
+            self._xi_b = NormalBlocks(child, self.batch_shape)
         self._t = t0
         self._v = np.full(self.batch_shape, self.v0)
         self._beta = np.full(self.batch_shape, self.beta)
@@ -464,18 +476,19 @@ class GaussMarkovCurrent:
         rng = self._rng
         assert rng is not None
         mu, m, q = self.mu, self.w_mean, self.w_variance
-        xi = rng.standard_normal(self.batch_shape)
+        xi = self._xi.next()
         noise = self.noise
-        key = (h, noise, mu, m, q)
+        # parameters are floats, or (B,) arrays when a batch merges runs (see batch_rank)
+        key = (h, noise, id(mu), id(m), id(q))
         consts = self._step_consts
         if consts is None or consts[0] != key:
             if noise == "continuous":
-                one_minus_a = -math.expm1(-mu * h)  # 1 − e^{−μh}, accurate for small μh
+                one_minus_a = -np.expm1(-mu * h)  # 1 − e^{−μh}, accurate for small μh
                 a = 1.0 - one_minus_a
-                std = math.sqrt(q * -math.expm1(-2.0 * mu * h) / (2.0 * mu))
+                std = np.sqrt(q * -np.expm1(-2.0 * mu * h) / (2.0 * mu))
                 consts = (key, (a, one_minus_a * (m / mu), std))
             else:
-                consts = (key, (math.sqrt(q),))
+                consts = (key, (np.sqrt(q),))
             self._step_consts = consts
         if noise == "continuous":
             a, mean_term, std = consts[1]
@@ -486,10 +499,10 @@ class GaussMarkovCurrent:
         if self.v_min is not None or self.v_max is not None:
             v = np.clip(v, self.v_min, self.v_max)
         self._v = np.asarray(v, dtype=float)
-        if self.direction_sigma > 0.0:
-            xi_b = rng.standard_normal(self.batch_shape)
-            b = math.exp(-h / self.direction_tau)
-            std_b = self.direction_sigma * math.sqrt(-math.expm1(-2.0 * h / self.direction_tau))
+        if self._xi_b is not None:
+            xi_b = self._xi_b.next()
+            b = np.exp(-h / self.direction_tau)
+            std_b = self.direction_sigma * np.sqrt(-np.expm1(-2.0 * h / self.direction_tau))
             self._beta = self.beta + b * (self._beta - self.beta) + std_b * xi_b
 
     def sample(self, t: float, eta: np.ndarray | None = None) -> np.ndarray:

@@ -123,9 +123,14 @@ def _scalar_active(t: float, onset: float, end: float | None) -> bool:
     return t >= onset and (end is None or t < end)
 
 
+def _plain(onset, end) -> bool:
+    """True when the window bounds are python floats (not per-run arrays of a merged batch)."""
+    return type(onset) is float and (end is None or type(end) is float)
+
+
 def _window(t, onset: float, end: float | None) -> np.ndarray:
-    """Boolean mask of onset <= t < end (end None: no end); shape of t."""
-    if type(t) in _SCALAR_TIME:
+    """Boolean mask of onset <= t < end (end None: no end); shape of broadcast(t, onset, end)."""
+    if type(t) in _SCALAR_TIME and _plain(onset, end):
         return np.bool_(_scalar_active(float(t), onset, end))
     t = np.asarray(t, dtype=float)
     on = t >= onset
@@ -143,7 +148,7 @@ def incipient(t, onset: float, time_constant: float, end: float | None = None) -
     [000] Eq. (41): k11(t) = 0.5 (1 - e^{-(t-20)/4}); [001] Eq. (43) with
     lambda_f = 1/T. ``time_constant`` T > 0 (s).
     """
-    _positive("time_constant", time_constant)
+    _check_positive("time_constant", time_constant)
     t = np.asarray(t, dtype=float)
     x = np.maximum(t - onset, 0.0) / time_constant
     return np.where(_window(t, onset, end), -np.expm1(-x), 0.0)
@@ -154,7 +159,7 @@ def ramp(t, onset: float, duration: float, end: float | None = None) -> np.ndarr
 
     ``duration`` > 0 (s); for a step use :func:`abrupt`.
     """
-    _positive("duration", duration)
+    _check_positive("duration", duration)
     t = np.asarray(t, dtype=float)
     x = np.clip((t - onset) / duration, 0.0, 1.0)
     return np.where(_window(t, onset, end), x, 0.0)
@@ -211,6 +216,13 @@ def _positive(name: str, value) -> float:
     if x <= 0:
         raise ValueError(f"{name}: must be > 0, got {value!r}")
     return x
+
+
+def _check_positive(name: str, value) -> None:
+    """A profile parameter: a number or an array of them (one per run), all finite and > 0."""
+    x = np.asarray(value, dtype=float) if not isinstance(value, bool) else None
+    if x is None or not (np.all(np.isfinite(x)) and np.all(x > 0)):
+        raise ValueError(f"{name}: must be a finite number > 0, got {value!r}")
 
 
 def _onset_end(onset, end) -> tuple[float, float | None]:
@@ -286,8 +298,16 @@ class _Fault:
     """Onset/end window, activation flags and a readable repr shared by all faults."""
 
     before_saturation = False
+    #: per-run parameters of a merged batch (scenario.batch): time parameters are (B,) arrays,
+    #: like an array of times; values acting on the faulted signal broadcast against it
+    batch_rank = 0
+    batch_ranks = {"onset": 0, "end": 0, "t1": 0, "time_constant": 0, "ramp_duration": 0}
     onset: float
     end: float | None
+
+    def _fast(self, t) -> bool:
+        """Scalar fast path: a python-float time and float window bounds."""
+        return type(t) in _SCALAR_TIME and _plain(self.onset, self.end)
 
     def fault_active(self, t) -> np.ndarray:
         """Boolean activation flag(s) ``onset <= t < end`` (shape of ``t``)."""
@@ -305,6 +325,7 @@ class _Fault:
 
 
 class _ThrusterFault(_Fault):
+    batch_rank = 1  # magnitudes, biases, ... act on the faulted columns (B, len(thrusters))
     thrusters: tuple[int, ...]
 
     def _index(self):
@@ -444,7 +465,7 @@ class LossOfEffectiveness(_ThrusterFault):
 
     def apply(self, t, u) -> np.ndarray:
         u = self._select(u)
-        if type(t) in _SCALAR_TIME:
+        if self._fast(t):
             # (1 - magnitude * p) * u_i, p a scalar: the values of (1 - loss(t)) * u_i
             p = self._scalar_profile(float(t))
             return self._put(u, (1.0 - self.magnitude * p) * self._cols(u))
@@ -487,7 +508,7 @@ class StuckThruster(_ThrusterFault):
     def apply(self, t, u) -> np.ndarray:
         u = self._select(u)
         sel = u[..., list(self.thrusters)]
-        if self.value is not None and type(t) in _SCALAR_TIME:
+        if self.value is not None and self._fast(t):
             stuck = np.broadcast_to(self.value, np.broadcast_shapes(self.value.shape, (len(self.thrusters),)))
             return self._put(u, np.where(_scalar_active(float(t), self.onset, self.end), stuck, sel))
         if self.value is not None:
@@ -517,7 +538,7 @@ class ThrusterBias(_ThrusterFault):
 
     def apply(self, t, u) -> np.ndarray:
         u = self._select(u)
-        if type(t) in _SCALAR_TIME:
+        if self._fast(t):
             on = 1.0 if _scalar_active(float(t), self.onset, self.end) else 0.0
             # bias * [on]: the values and shape of bias * _col(fault_active(t))
             return self._put(u, self._cols(u) + self.bias * np.full(1, on))
@@ -578,13 +599,13 @@ class GeneralizedActuatorFault(_ThrusterFault):
 
     def development(self, t) -> np.ndarray:
         """b_i(t - t0) of Eq. (5), shape ``broadcast(t.shape + (1,), rate.shape)``."""
-        dt = np.maximum(_col(t) - self.onset, 0.0)
+        dt = _col(np.maximum(np.asarray(t, dtype=float) - self.onset, 0.0))
         return np.where(_col(self.fault_active(t)), -np.expm1(-self.rate * dt), 0.0)
 
     def apply(self, t, u) -> np.ndarray:
         u = self._select(u)
         tau_n = self._cols(u)
-        if type(t) in _SCALAR_TIME:
+        if self._fast(t):
             ts = float(t)
             if _scalar_active(ts, self.onset, self.end):
                 dev = -np.expm1(-self.rate * np.full(1, max(ts - self.onset, 0.0)))
@@ -629,7 +650,7 @@ class SensorGain(_SensorFault):
 
     def apply(self, t, y) -> np.ndarray:
         y = np.asarray(y, dtype=float)
-        if type(t) in _SCALAR_TIME:
+        if self._fast(t):
             return np.where(_scalar_active(float(t), self.onset, self.end), self.gain * y, y)
         return np.where(self.fault_active(t), self.gain * y, y)
 
@@ -726,7 +747,7 @@ class SensorBias(_SensorFault):
         return sign * p
 
     def apply(self, t, y) -> np.ndarray:
-        if type(t) in _SCALAR_TIME:
+        if self._fast(t):
             return np.asarray(y, dtype=float) + self._scalar_offset(float(t))
         return np.asarray(y, dtype=float) + self.offset(t)
 
@@ -760,7 +781,7 @@ class SensorFreeze(_SensorFault):
     def apply(self, t, y) -> np.ndarray:
         y = np.asarray(y, dtype=float)
         if self.value is not None:
-            if type(t) in _SCALAR_TIME:
+            if self._fast(t):
                 return np.where(_scalar_active(float(t), self.onset, self.end), self.value, y)
             return np.where(self.fault_active(t), self.value, y)
         ts = _scalar_time(t, "SensorFreeze")
@@ -791,7 +812,7 @@ class SensorDropout(_SensorFault):
 
     def apply(self, t, y) -> np.ndarray:
         y = np.asarray(y, dtype=float)
-        if type(t) in _SCALAR_TIME:
+        if self._fast(t):
             return np.where(_scalar_active(float(t), self.onset, self.end), np.nan, y)
         return np.where(self.fault_active(t), np.nan, y)
 

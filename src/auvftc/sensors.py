@@ -74,7 +74,9 @@ sensor (in list order), and each sensor draws, at each of its samples, one
 standard-normal array for the white noise and one for the random-walk
 increment (always both, even when a sigma is zero). The same seed therefore
 gives bit-identical measurements, and changing one sensor's parameters or
-rate does not change the other sensors' noise.
+rate does not change the other sensors' noise. With one generator per run
+(a list, for a batch ``(B,)``), run i's streams derive from generator i only,
+so a run gets the same noise alone or inside any batch.
 
 Batching (DESIGN.md §2): the state arrays ``eta``, ``nu`` have shape
 ``(..., 6)``; noise parameters may be scalars, per-channel ``(3,)`` or
@@ -91,6 +93,7 @@ from typing import Any, Literal, NamedTuple, Protocol, Sequence, runtime_checkab
 import numpy as np
 
 from auvftc.rotations import wrap_angle
+from auvftc.streams import NormalBlocks, child_generators, generators
 
 __all__ = [
     "CHANNELS",
@@ -344,10 +347,10 @@ class Sensor:
 class _SensorState:
     """Per-sensor run state (owned by the suite)."""
 
-    __slots__ = ("rng", "k", "t_sample", "b", "held", "faults", "b_fixed_for", "draw_shape")
+    __slots__ = ("noise", "k", "t_sample", "b", "held", "faults", "b_fixed_for")
 
-    def __init__(self, rng: np.random.Generator, b: np.ndarray, held: np.ndarray, t0: float) -> None:
-        self.rng = rng
+    def __init__(self, noise: NormalBlocks, b: np.ndarray, held: np.ndarray, t0: float) -> None:
+        self.noise = noise
         self.k = -1  # index of the last sample taken (rate-limited sensors)
         self.t_sample = t0  # time of the last sample (t0 before the first)
         self.b = b
@@ -356,7 +359,6 @@ class _SensorState:
         # The random_walk array for which b provably never changes (all zero, and no -0.0 in b,
         # so that b + (+-0) == b bit for bit); None: update b at every sample.
         self.b_fixed_for: np.ndarray | None = None
-        self.draw_shape: tuple[int, ...] = (2,) + b.shape  # white and step drawn in one call
 
 
 class SensorSuite:
@@ -425,16 +427,18 @@ class SensorSuite:
         """Batch shape fixed by the last :meth:`reset`."""
         return self._batch
 
-    def reset(self, t0: float, rng: np.random.Generator, batch_shape: tuple[int, ...] = ()) -> None:
+    def reset(self, t0: float, rng, batch_shape: tuple[int, ...] = ()) -> None:
         """Start a run at time ``t0``.
 
         Parameters
         ----------
         t0 : float
             Initial time (s); sensors with a ``rate`` sample at t0 + i / rate.
-        rng : numpy.random.Generator
+        rng : numpy.random.Generator, or a list of them
             The only source of randomness; one child stream per sensor is
-            seeded from it, in sensor order.
+            seeded from it, in sensor order. A list gives one generator per
+            run of a batch ``(B,)``: run i's noise then comes from generator i
+            alone, the same as a single run seeded with it (`auvftc.streams`).
         batch_shape : tuple of int, optional
             Batch shape of the runs (broadcast with the sensors' parameter
             batch shapes). Default () (one run).
@@ -442,8 +446,6 @@ class SensorSuite:
         t0 = float(t0)
         if not np.isfinite(t0):
             raise ValueError("t0: must be finite")
-        if not isinstance(rng, np.random.Generator):
-            raise ValueError(f"rng: must be a numpy.random.Generator, got {type(rng).__name__}")
         try:
             batch = tuple(int(n) for n in batch_shape)
         except TypeError:
@@ -458,13 +460,13 @@ class SensorSuite:
         self._batch = batch
         self._t0 = t0
         self._t_last = -np.inf
-        entropy = rng.integers(0, 2**32, size=(len(self.sensors), 4), dtype=np.uint64)
+        children = child_generators(generators(rng, batch), len(self.sensors))
         states = []
         for i, s in enumerate(self.sensors):
-            child = np.random.Generator(np.random.PCG64(np.random.SeedSequence([int(e) for e in entropy[i]])))
             b = np.broadcast_to(s.bias, batch + (3,)).copy()
             held = np.full(batch + (3,), np.nan)
-            states.append(_SensorState(child, b, held, t0))
+            # white and step noise drawn together: (2,) + batch + (3,) per sample
+            states.append(_SensorState(NormalBlocks(children[i], batch, pre=(2,), post=(3,)), b, held, t0))
         for (i, col), f in zip(self._fault_slots, self.faults):
             states[i].faults.append((col, f))
             if callable(getattr(f, "reset", None)):
@@ -559,7 +561,9 @@ class SensorSuite:
             for i, f in enumerate(self.faults):
                 a = np.asarray(f.fault_active(t), dtype=bool)
                 if a.shape != () and a.shape != batch:
-                    a = np.broadcast_to(a, batch)
+                    # one onset per run (shape batch + (1, ...)): active on the whole row
+                    fits = batch and a.shape[: len(batch)] == batch
+                    a = a.reshape(batch + (-1,)).all(axis=-1) if fits else np.broadcast_to(a, batch)
                 fa[..., i] = a
         else:
             fa = np.zeros(batch + (0,), dtype=bool)
@@ -575,7 +579,7 @@ class SensorSuite:
     ) -> None:
         # Draw both normal arrays at every sample, in a fixed order: one call of shape
         # (2,) + batch + (3,) gives exactly the white draw then the step draw.
-        z = st.rng.standard_normal(st.draw_shape)
+        z = st.noise.next()
         white = z[0]
         h = t - st.t_sample  # st.t_sample starts at t0, so std(b(t)) = sigma_rw sqrt(t - t0)
         rw = s.random_walk

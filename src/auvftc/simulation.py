@@ -125,9 +125,19 @@ class Actuators:
             u = fault.apply(t, u)
         return u
 
-    def active(self, t: float) -> np.ndarray:
-        """Activation flag of each fault at t, shape (n_faults,)."""
-        return np.array([bool(np.all(f.fault_active(t))) for f in self.faults], dtype=bool)
+    def active(self, t: float, batch: int | None = None) -> np.ndarray:
+        """Activation flag of each fault at t: (n_faults,), or (batch, n_faults) per run.
+
+        A fault whose parameters carry the batch axis (one onset per run, shape (B, 1, ...))
+        is active for run i when it is active on every element of row i.
+        """
+        if batch is None:
+            return np.array([bool(np.all(f.fault_active(t))) for f in self.faults], dtype=bool)
+        out = np.empty((batch, len(self.faults)), dtype=bool)
+        for j, f in enumerate(self.faults):
+            a = np.asarray(f.fault_active(t), dtype=bool)
+            out[:, j] = a.reshape(batch, -1).all(axis=1) if a.ndim else a
+        return out
 
 
 class Controller(Protocol):
@@ -258,7 +268,7 @@ def run_loop(
     feedback: str = "true-state",
     observer=None,
     nominal: VehicleModel | None = None,
-    seed: int | np.random.SeedSequence = 0,
+    seed: int | np.random.SeedSequence | list = 0,
     limits: DivergenceLimits = DivergenceLimits(),
     progress: Callable[[float], None] | None = None,
 ) -> Result:
@@ -276,7 +286,8 @@ def run_loop(
     the controller gets its estimates (velocity and disturbance; or the measured
     state plus the disturbance estimate). `nominal` (the controllers' vehicle) is used
     only to log the true values of what observers estimate. Random streams (environment, sensors) derive from
-    `seed` with `numpy.random.SeedSequence`. The controller only ever receives
+    `seed` with `numpy.random.SeedSequence`; a list gives one seed per run of the batch, and run i's
+    streams then derive from seed i alone (the same as a single run with that seed). The controller only ever receives
     `Feedback` and the reference sample, never the plant, current or faults.
     """
     single = np.ndim(eta0) == 1
@@ -309,11 +320,19 @@ def run_loop(
     if feedback == "observer" and observer is None:
         raise ValueError("feedback: 'observer' needs an observer")
     batch_shape = () if single else (B,)
-    ss_env, ss_sens = (seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)).spawn(2)
+    if isinstance(seed, (list, tuple)):  # one seed per run: run i's streams come from seed i only
+        if single or len(seed) != B:
+            raise ValueError(f"seed: {len(seed)} per-run seeds for a batch of {B if not single else 'one run'}")
+        pairs = [_seed_sequence(s).spawn(2) for s in seed]
+        rng_env = [np.random.default_rng(p[0]) for p in pairs]
+        rng_sens = [np.random.default_rng(p[1]) for p in pairs]
+    else:
+        ss_env, ss_sens = _seed_sequence(seed).spawn(2)
+        rng_env, rng_sens = np.random.default_rng(ss_env), np.random.default_rng(ss_sens)
     if environment is not None:
-        environment.reset(0.0, np.random.default_rng(ss_env), batch_shape)
+        environment.reset(0.0, rng_env, batch_shape)
     if sensors is not None:
-        sensors.reset(0.0, np.random.default_rng(ss_sens), batch_shape)
+        sensors.reset(0.0, rng_sens, batch_shape)
         logs["y"] = np.full((T, B, 12), np.nan)
         if measurement_filter is not None:
             measurement_filter.reset()
@@ -417,7 +436,7 @@ def run_loop(
             logs["u_applied"][k] = u_app
             logs["tau"][k] = tau
             if actuators.faults:
-                logs["thruster_faults_active"][k] = actuators.active(t)
+                logs["thruster_faults_active"][k] = actuators.active(t, B)
             for name, val in controller.diagnostics.items():
                 buf = diag_logs.get(name)
                 if buf is None:
@@ -493,8 +512,12 @@ def _estimation_truth(vehicles, nominal, core, signals, thrusters, single) -> di
     from .rotations import jacobian, jacobian_dot
 
     eta, nu = core["eta"], core["nu"]
-    if len(vehicles) != 1 and not single:
-        raise NotImplementedError("estimation truth for per-run plants")
+    if len(vehicles) != 1 and len({id(v) for v in vehicles}) > 1:  # per-run plants: run by run
+        rows = [
+            _estimation_truth([v], nominal, {k: a[i] for k, a in core.items()}, {k: a[i] for k, a in signals.items()}, thrusters, True)
+            for i, v in enumerate(vehicles)
+        ]
+        return {k: np.stack([r[k] for r in rows]) for k in rows[0]}
     plant = vehicles[0]
     tau = core["tau"] + (signals["tau_d"] if "tau_d" in signals else 0.0)
     nu_c = plant.current_body(eta, signals["v_c"]) if "v_c" in signals else 0.0
@@ -506,6 +529,10 @@ def _estimation_truth(vehicles, nominal, core, signals, thrusters, single) -> di
         lumped = eta_ddot - nominal_acceleration(nominal, eta, eta_dot, u_sat)
         drift = eta_ddot - np.einsum("...ij,...j->...i", input_gain(nominal, eta), u_sat)
     return {"eta_dot": eta_dot, "eta_ddot": eta_ddot, "lumped_acceleration": lumped, "drift": drift}
+
+
+def _seed_sequence(seed) -> np.random.SeedSequence:
+    return seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
 
 
 def _divergence_reason(code: int, limits: DivergenceLimits) -> str:
