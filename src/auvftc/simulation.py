@@ -271,6 +271,7 @@ def run_loop(
     seed: int | np.random.SeedSequence | list = 0,
     limits: DivergenceLimits = DivergenceLimits(),
     progress: Callable[[float], None] | None = None,
+    diagnostics: bool = True,
 ) -> Result:
     """Simulate the closed loop for a batch of runs (eta0, nu0 of shape (B, 6) or (6,)).
 
@@ -288,7 +289,9 @@ def run_loop(
     only to log the true values of what observers estimate. Random streams (environment, sensors) derive from
     `seed` with `numpy.random.SeedSequence`; a list gives one seed per run of the batch, and run i's
     streams then derive from seed i alone (the same as a single run with that seed). The controller only ever receives
-    `Feedback` and the reference sample, never the plant, current or faults.
+    `Feedback` and the reference sample, never the plant, current or faults. With
+    ``diagnostics=False`` the controller's diagnostics are not logged (a campaign that keeps
+    only metrics saves the memory: a (T, B, ...) array per diagnostic).
     """
     single = np.ndim(eta0) == 1
     eta = np.array(np.atleast_2d(eta0), dtype=float)
@@ -437,7 +440,7 @@ def run_loop(
             logs["tau"][k] = tau
             if actuators.faults:
                 logs["thruster_faults_active"][k] = actuators.active(t, B)
-            for name, val in controller.diagnostics.items():
+            for name, val in (controller.diagnostics.items() if diagnostics else ()):
                 buf = diag_logs.get(name)
                 if buf is None:
                     shape = np.shape(val)[0 if single else 1 :]

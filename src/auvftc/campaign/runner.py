@@ -12,10 +12,9 @@ batch size or executor.
 Executors: a local process pool (default, one worker per core) or an existing Dask
 distributed scheduler (``scheduler="tcp://host:port"``); no home-made distribution layer.
 
-Batching: the runs of a batch are currently simulated one after another inside the
-worker; the batch is the unit of scheduling and storage. Simulating a batch along the
-leading array axis in one loop needs every component to accept per-run parameters,
-which is not done yet.
+Batching: a batch is the unit of scheduling and storage, and each method's runs of a
+batch are simulated together along the leading array axis in one loop
+(`auvftc.scenario.batch`); per-run results do not depend on the batch size.
 """
 
 from __future__ import annotations
@@ -37,44 +36,61 @@ def batch_plan(n_runs: int, batch_size: int) -> list[list[int]]:
     return [list(range(a, min(a + batch_size, n_runs))) for a in range(0, n_runs, batch_size)]
 
 
-def _scalar_metrics(metrics: dict) -> dict:
+def _scalar_metrics(metrics: dict, j: int) -> dict:
+    """Run j's scalar metrics of a batched result (metric arrays have the batch axis first)."""
     out = {}
     for k, v in metrics.items():
         if k == "status":
             continue
         try:
-            out[f"m_{k}"] = float(v)
-        except (TypeError, ValueError):
+            out[f"m_{k}"] = float(np.asarray(v)[j])
+        except (TypeError, ValueError, IndexError):
             pass
     return out
 
 
 def run_batch(campaign: Campaign, run_indices: list[int], with_timeseries: bool = False):
-    """Rows (DataFrame) of one batch: every method on every run index; optional time series."""
+    """Rows (DataFrame) of one batch: every method on every run index; optional time series.
+
+    Each method's runs are simulated together along the batch axis (`scenario.batch`).
+    Runs that do not share a structure (`NotBatchable`, e.g. a randomised integer) are
+    simulated as batches of one, through the same code, so every row is the same for any
+    batch size.
+    """
     import yaml
 
     from ..scenario import scenario_from_text
-    from ..scenario.build import build
+    from ..scenario.batch import NotBatchable, build_batch
 
     rows, series = [], {}
+    params = {i: campaign.run_parameters(i) for i in run_indices}
     for method in campaign.spec.methods:
+        scenarios = [
+            scenario_from_text(yaml.safe_dump(campaign.scenario_data(method, i), allow_unicode=True), f"run {i} {method}", check=False)
+            for i in run_indices
+        ]
+        try:
+            groups = [(list(run_indices), build_batch(scenarios))]
+        except NotBatchable:
+            groups = [([i], build_batch([sc])) for i, sc in zip(run_indices, scenarios)]
         datasets = []
-        for i in run_indices:
-            values, seed = campaign.run_parameters(i)
-            sc = scenario_from_text(yaml.safe_dump(campaign.scenario_data(method, i), allow_unicode=True), f"run {i} {method}", check=False)
-            res = build(sc).run()
-            # no wall times in the rows: the stored content must not depend on the machine's load
-            row = {"run": i, "method": method, "seed": seed, "status": str(res.status), "reason": str(res.reason),
-                   "t_diverged": float(res.t_diverged)}
-            row.update({f"p_{k}": (float(v) if isinstance(v, (int, float)) else str(v)) for k, v in values.items()})
-            row.update(_scalar_metrics(res.metrics))
-            rows.append(row)
+        for indices, batch in groups:
+            res = batch.run(diagnostics=with_timeseries)  # metrics need no controller diagnostics
+            for j, i in enumerate(indices):
+                values, seed = params[i]
+                # no wall times in the rows: the stored content must not depend on the machine's load
+                row = {"run": i, "method": method, "seed": seed, "status": str(res.status[j]), "reason": str(res.reason[j]),
+                       "t_diverged": float(res.t_diverged[j])}
+                row.update({f"p_{k}": (float(v) if isinstance(v, (int, float)) else str(v)) for k, v in values.items()})
+                row.update(_scalar_metrics(res.metrics, j))
+                rows.append(row)
             if with_timeseries:
-                datasets.append(res.to_xarray().drop_vars(["status", "reason"]).expand_dims(run=[i]))
+                ds = res.to_xarray().drop_vars(["status", "reason"])
+                datasets.append(ds.assign_coords(run=list(indices)))
         if with_timeseries and datasets:
             import xarray as xr
 
-            series[method] = xr.concat(datasets, dim="run")
+            series[method] = xr.concat(datasets, dim="run") if len(datasets) > 1 else datasets[0]
     return pd.DataFrame(rows), series
 
 

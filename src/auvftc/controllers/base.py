@@ -52,7 +52,7 @@ def body_force_from_inertial(vehicle: VehicleModel, eta: np.ndarray, tau_eta: np
 
 
 def inverse_dynamics(vehicle: VehicleModel, eta: np.ndarray, eta_dot: np.ndarray, eta_ddot: np.ndarray,
-                     extra: np.ndarray | None = None) -> np.ndarray:
+                     extra: np.ndarray | None = None, model=None) -> np.ndarray:
     """Body-frame force on the active DOFs that gives η̈ = `eta_ddot` on the nominal model.
 
         τ_η = M̂_η η̈ + Ĉ_η η̇ + D̂_η η̇ + ĝ_η (+ extra),   τ = J_sᵀ τ_η
@@ -61,8 +61,10 @@ def inverse_dynamics(vehicle: VehicleModel, eta: np.ndarray, eta_dot: np.ndarray
     implementation every model-based controller uses; `extra` (..., n) is an
     inertial-frame force added to τ_η (e.g. a robust or compensation term that a
     paper writes in force units). η, η̇ are 6-vectors (..., 6), η̈ is (..., n).
+    `model` is ``vehicle.inertial(eta, eta_dot)`` if the caller already has it.
     """
-    model = vehicle.inertial(eta, eta_dot)
+    if model is None:
+        model = vehicle.inertial(eta, eta_dot)
     ed = vehicle.select(eta_dot)
     tau_eta = (
         np.einsum("...ij,...j->...i", model.M, eta_ddot)

@@ -253,14 +253,16 @@ class AdaptiveNTSMC:
         self.rho_hat = np.array(self._rho0, dtype=float)
         self._diag = {}
 
-    def regressors(self, feedback, z2: np.ndarray, G: np.ndarray, e_dot: np.ndarray, eta_ddot_d: np.ndarray) -> np.ndarray:
+    def regressors(self, feedback, z2: np.ndarray, G: np.ndarray, e_dot: np.ndarray, eta_ddot_d: np.ndarray,
+                   model=None) -> np.ndarray:
         """Y = (1, ‖η‖, ‖η̇‖², ‖Ĉη̇ + D̂η̇‖, ‖Ĉη̇ + D̂η̇ + ĝ + M̂(α̇₁ + η̈_d) − M̂ z₂/G‖), shape (..., 5).
 
         The bound regressors of eqs. (11)/(17)/(18), on the nominal inertial model at the feedback.
         """
         v = self.vehicle
         eta_s, ed = v.select(np.asarray(feedback.eta)), v.select(np.asarray(feedback.eta_dot))
-        model = v.inertial(feedback.eta, feedback.eta_dot)
+        if model is None:
+            model = v.inertial(feedback.eta, feedback.eta_dot)
         cd = np.einsum("...ij,...j->...i", model.C + model.D, ed)
         a4 = eta_ddot_d - self.lambda_1 * e_dot - z2 / G  # α̇₁ + η̈_d − sig^{2−γ}(z₂)/(γβ)
         f4 = cd + model.g + np.einsum("...ij,...j->...i", model.M, a4)
@@ -285,12 +287,13 @@ class AdaptiveNTSMC:
             s_dot = s_dot - self.lambda_1 * z1
         a = equivalent_acceleration(terms, s_dot, eta_ddot_d)
         # u₂…u₄: adaptive bounds, eq. (17)/(20)
-        Y = self.regressors(feedback, z2, G, e_dot, eta_ddot_d)  # (..., 5)
+        model = v.inertial(feedback.eta, feedback.eta_dot)  # the nominal model at the feedback, once per step
+        Y = self.regressors(feedback, z2, G, e_dot, eta_ddot_d, model)  # (..., 5)
         rho = self.rho_hat
         bound2 = rho[..., 0, :] + rho[..., 1, :] * Y[..., 1, None] + rho[..., 2, :] * Y[..., 2, None]
         phi3, phi4, phi5 = self.phi[2:]
         a = a - bound2 * phi3(s) - rho[..., 3, :] * Y[..., 3, None] * phi4(s) - rho[..., 4, :] * Y[..., 4, None] * phi5(s)
-        tau = inverse_dynamics(v, feedback.eta, feedback.eta_dot, a)
+        tau = inverse_dynamics(v, feedback.eta, feedback.eta_dot, a, model=model)
         # eq. (18), forward Euler: ρ̂̇ᵢ = qᵢ βγ|z₂|^{γ−1} |s| Yᵢ (+ optional dead zone / leakage)
         w = G * np.abs(s)
         if self.dead_zone > 0.0:

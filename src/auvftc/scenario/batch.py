@@ -154,7 +154,7 @@ class BatchBuilt:
     def size(self) -> int:
         return len(self.builts)
 
-    def run(self, progress=None) -> Result:
+    def run(self, progress=None, diagnostics: bool = True) -> Result:
         first = self.builts[0]
         m = first.scenario.model
         res = run_loop(
@@ -167,6 +167,7 @@ class BatchBuilt:
             nominal=first.nominal,
             seed=[np.random.SeedSequence(s) for s in self.seeds],
             progress=progress,
+            diagnostics=diagnostics,
             **self.merged,
         )
         if first.observer is not None:
