@@ -65,8 +65,9 @@ def run_batch(campaign: Campaign, run_indices: list[int], with_timeseries: bool 
     rows, series = [], {}
     params = {i: campaign.run_parameters(i) for i in run_indices}
     for method in campaign.spec.methods:
+        dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
         scenarios = [
-            scenario_from_text(yaml.safe_dump(campaign.scenario_data(method, i), allow_unicode=True), f"run {i} {method}", check=False)
+            scenario_from_text(yaml.dump(campaign.scenario_data(method, i), Dumper=dumper, allow_unicode=True), f"run {i} {method}", check=False)
             for i in run_indices
         ]
         try:

@@ -44,11 +44,15 @@ def parse_path(text: str) -> Path_:
     return tuple(out)
 
 
+# libyaml's safe loader when PyYAML was built with it (the same documents, ~10x faster)
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def load_yaml_with_lines(text: str, file: str | None = None) -> tuple[Any, dict[Path_, int]]:
     """Parse YAML safely (no code execution) and map every key path to its 1-based line."""
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text)
+        node = yaml.compose(text, Loader=_SAFE_LOADER)
+        data = yaml.load(text, Loader=_SAFE_LOADER)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line = mark.line + 1 if mark is not None else None

@@ -10,6 +10,7 @@ says what the number is: ``published`` (in a paper or data set named by `source`
 
 from __future__ import annotations
 
+import functools
 from importlib import resources
 from pathlib import Path
 from typing import Any, Literal
@@ -205,7 +206,13 @@ def load_vehicle(name: str) -> VehicleModel:
         if not res.is_file():
             raise ValueError(f"unknown vehicle {name!r}; bundled vehicles: {', '.join(list_vehicles())}")
         text, where = res.read_text(), f"vehicle library {name}.yaml"
-    data = yaml.safe_load(text)
+    return _vehicle_from_text(text, where)
+
+
+@functools.lru_cache(maxsize=64)
+def _vehicle_from_text(text: str, where: str) -> VehicleModel:
+    """Parsed once per file content: a VehicleModel is immutable (frozen, read-only arrays)."""
+    data = yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
     if not isinstance(data, dict):
         raise ValueError(f"{where}: a vehicle file must be a mapping")
     return vehicle_from_dict(data, where)
