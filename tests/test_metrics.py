@@ -375,3 +375,32 @@ def test_value_errors():
     with pytest.raises(ValueError) as info:
         M.iae(t_rep, e)
     assert "\n" not in str(info.value)
+
+
+# --------------------------------------------------------------------------
+# compiled summary = the metric functions
+# --------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("t_start", [None, 0.0, 1.3])
+def test_compiled_summarize_equals_the_metric_functions(t_start):
+    rng = np.random.default_rng(7)
+    t = np.cumsum(rng.uniform(0.01, 0.05, size=120))  # non-uniform grid
+    e = rng.normal(scale=0.02, size=(4, 3, 120, 2)) * np.exp(-t)[:, None] * 5
+    u = rng.normal(size=(4, 3, 120, 3))
+    valid = np.ones((4, 3, 120), dtype=bool)
+    valid[0, 1, 60:] = False  # diverged half-way: NaN afterwards must not leak in
+    e[0, 1, 61:] = np.nan
+    u[0, 1, 61:] = np.inf
+    valid[1, 2, 1:] = False  # a single valid sample
+    valid[2, 0, 40:] = False
+    valid[2, 0, 45] = True  # only the leading run of True counts
+    e[3, 0, 100, 1] = np.nan  # a NaN inside the window: outside tol, and the peak is NaN
+    tol = np.array([0.01, 0.02])
+    fast = M.summarize(t, e, u, dofs_names=["x", "psi"], t_start=t_start, tol=tol, valid=valid)
+    ref = M.summarize_reference(t, e, u, dofs_names=["x", "psi"], t_start=t_start, tol=tol, valid=valid)
+    assert list(fast) == list(ref)
+    for k in ref:
+        assert fast[k].shape == ref[k].shape == (4, 3), k
+        np.testing.assert_allclose(fast[k], ref[k], rtol=1e-12, atol=0, equal_nan=True, err_msg=k)
+    assert np.isinf(ref["settling_all"]).any() and np.isnan(ref["rms_x"]).any()  # the edge cases were exercised

@@ -47,6 +47,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Literal
 
+import numba as nb
 import numpy as np
 
 __all__ = [
@@ -65,6 +66,7 @@ __all__ = [
     "consumption",
     "chattering",
     "summarize",
+    "summarize_reference",
 ]
 
 Weighting = Literal["time", "samples"]
@@ -426,6 +428,19 @@ def summarize(
         raise ValueError(
             f"dofs_names: need {e.shape[-1]} distinct names for the channels of e, got {names!r}"
         )
+    if u is not None:
+        u = _check_signal(u, "u", t.size)
+    tol_a = _check_tol(tol)
+    if tol_a.ndim <= 1 and tol_a.size in (1, e.shape[-1]) and (u is None or u.shape[:-2] == e.shape[:-2]):
+        return _summarize_compiled(t, e, u, names, t_start, tol_a, valid)
+    return summarize_reference(t, e, u, dofs_names=names, t_start=t_start, tol=tol, valid=valid)
+
+
+def summarize_reference(t, e, u=None, *, dofs_names, t_start=0.0, tol=0.01, valid=None) -> dict[str, np.ndarray]:
+    """:func:`summarize` from the metric functions above (the readable reference of the compiled path)."""
+    t = _check_t(t)
+    e = _check_signal(e, "e", t.size)
+    names = list(dofs_names)
     kw = {"t_start": t_start, "valid": valid}
     out: dict[str, np.ndarray] = {}
     for key, fn in _PER_DOF:
@@ -441,3 +456,131 @@ def summarize(
         out["energy"] = control_energy(t, u, **kw)
         out["chattering"] = np.sum(chattering(t, u, **kw), axis=-1)
     return out
+
+
+# --------------------------------------------------------------------------
+# compiled summary (DESIGN.md §7): every metric of `summarize` in one pass per run
+# --------------------------------------------------------------------------
+
+
+def _summarize_compiled(t, e, u, names, t_start, tol, valid) -> dict[str, np.ndarray]:
+    """`summarize` by `_summary_kernel`; equal to `summarize_reference` to round-off.
+
+    The selected samples of a run are one contiguous window (module docstring), so each
+    run is described by its first and last selected index: [first, last] for the
+    integrals and peaks (t >= t_start within the valid prefix), [0, last] for settling.
+    """
+    batch = e.shape[:-2]
+    n_t, n = e.shape[-2:]
+    full = _select(t, batch, None, valid)  # the valid prefix
+    last = (n_t - 1 - np.argmax(full[..., ::-1], axis=-1)).reshape(-1)
+    has_any = np.any(full, axis=-1).reshape(-1)
+    last = np.where(has_any, last, -1)
+    first = 0
+    if t_start is not None:
+        ts = float(t_start)
+        if np.isnan(ts) or ts > t[-1]:
+            raise ValueError(f"t_start: must be <= t[-1]={t[-1]!r}, got {ts!r}")
+        first = int(np.argmax(t >= ts))
+    e2 = np.ascontiguousarray(e.reshape((-1, n_t, n)))
+    u2 = np.ascontiguousarray(u.reshape((-1, n_t, u.shape[-1]))) if u is not None else np.zeros((e2.shape[0], n_t, 0))
+    tol_n = np.ascontiguousarray(np.broadcast_to(tol, (n,)), dtype=float)
+    per, settle_all, energy, chatter = _summary_kernel(t, e2, u2, first, np.ascontiguousarray(last), tol_n)
+    out: dict[str, np.ndarray] = {}
+    for j, (key, _) in enumerate(_PER_DOF):
+        for i, name in enumerate(names):
+            out[f"{key}_{name}"] = per[:, j, i].reshape(batch)
+    for i, name in enumerate(names):
+        out[f"settling_{name}"] = per[:, len(_PER_DOF), i].reshape(batch)
+    out["settling_all"] = settle_all.reshape(batch)
+    if u is not None:
+        out["energy"] = energy.reshape(batch)
+        out["chattering"] = chatter.reshape(batch)
+    return out
+
+
+@nb.njit(cache=True)
+def _summary_kernel(t, e, u, first, last, tol):
+    """Per run r: rms, mate, max_abs, iae, ise, itae, itse, settling per channel (R, 8, n),
+    settling of all channels (R,), energy and summed chattering of u (R,).
+
+    Window [first, last[r]] (trapezoidal integrals, time weights |t|, means over its
+    duration, NaN if it has fewer than two samples; peak NaN if empty); settling on
+    [0, last[r]]: the first sample after the last one outside tol (NaN counts as outside),
+    inf if the last is outside, NaN if no sample is selected.
+    """
+    R, T, n = e.shape
+    m = u.shape[2]
+    per = np.full((R, 8, n), np.nan)
+    settle_all = np.full(R, np.nan)
+    energy = np.full(R, np.nan)
+    chatter = np.full(R, np.nan)
+    for r in range(R):
+        b = last[r]
+        if b < 0:
+            continue
+        a = first
+        # settling on [0, b]
+        last_out_all = -1
+        for i in range(n):
+            last_out = -1
+            for k in range(b, -1, -1):
+                if not (abs(e[r, k, i]) <= tol[i]):
+                    last_out = k
+                    break
+            per[r, 7, i] = np.inf if last_out + 1 > b else t[last_out + 1]
+            if last_out > last_out_all:
+                last_out_all = last_out
+        settle_all[r] = np.inf if last_out_all + 1 > b else t[last_out_all + 1]
+        if a > b:
+            continue
+        for i in range(n):
+            peak = -np.inf
+            for k in range(a, b + 1):
+                v = abs(e[r, k, i])
+                if v != v:  # NaN propagates, as in np.max
+                    peak = v
+                    break
+                if v > peak:
+                    peak = v
+            per[r, 2, i] = peak
+        D = t[b] - t[a]
+        if not (b > a and D > 0):
+            continue
+        for i in range(n):
+            s_abs = 0.0
+            s_sq = 0.0
+            s_tabs = 0.0
+            s_tsq = 0.0
+            for k in range(a, b):
+                h = t[k + 1] - t[k]
+                x0, x1 = e[r, k, i], e[r, k + 1, i]
+                a0, a1 = abs(x0), abs(x1)
+                q0, q1 = x0 * x0, x1 * x1
+                w0, w1 = abs(t[k]), abs(t[k + 1])
+                s_abs += 0.5 * (a0 + a1) * h
+                s_sq += 0.5 * (q0 + q1) * h
+                s_tabs += 0.5 * (w0 * a0 + w1 * a1) * h
+                s_tsq += 0.5 * (w0 * q0 + w1 * q1) * h
+            per[r, 0, i] = np.sqrt(s_sq / D)
+            per[r, 1, i] = s_abs / D
+            per[r, 3, i] = s_abs
+            per[r, 4, i] = s_sq
+            per[r, 5, i] = s_tabs
+            per[r, 6, i] = s_tsq
+        if m > 0:
+            en = 0.0
+            tv = 0.0
+            for j in range(m):
+                s_sq = 0.0
+                s_tv = 0.0
+                for k in range(a, b):
+                    h = t[k + 1] - t[k]
+                    x0, x1 = u[r, k, j], u[r, k + 1, j]
+                    s_sq += 0.5 * (x0 * x0 + x1 * x1) * h
+                    s_tv += abs(x1 - x0)
+                en += s_sq
+                tv += s_tv / D
+            energy[r] = en
+            chatter[r] = tv
+    return per, settle_all, energy, chatter
