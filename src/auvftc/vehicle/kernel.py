@@ -238,6 +238,25 @@ def rk4_steps(eta, nu, tau, vc, dt, nsub, limits, eta_dot, code, M_RB, M_A, M_in
         _kinematics(e, n, eta_dot[b])
 
 
+@nb.njit(cache=True, inline="always")
+def _sandwich(A, Jinv, Y, out):
+    """out = J⁻ᵀ A J⁻¹ for the block-diagonal J⁻¹ = blockdiag(Rᵀ, T⁻¹) (Y: 6×6 workspace)."""
+    for i in range(6):
+        for j in range(6):
+            k0 = 0 if j < 3 else 3
+            acc = 0.0
+            for k in range(k0, k0 + 3):
+                acc += A[i, k] * Jinv[k, j]
+            Y[i, j] = acc
+    for i in range(6):
+        k0 = 0 if i < 3 else 3
+        for j in range(6):
+            acc = 0.0
+            for k in range(k0, k0 + 3):
+                acc += Jinv[k, i] * Y[k, j]
+            out[i, j] = acc
+
+
 @nb.njit(cache=True)
 def inertial_matrices(eta, eta_dot, M, D_L, D_Q, W, Bf, rg, rb, M_eta, C_eta, D_eta, g_eta):
     """Batched inertial-frame model (compiled twin of `VehicleModel.inertial`).
@@ -252,6 +271,9 @@ def inertial_matrices(eta, eta_dot, M, D_L, D_Q, W, Bf, rg, rb, M_eta, C_eta, D_
     C = np.zeros((6, 6))
     X = np.empty((6, 6))
     Y = np.empty((6, 6))
+    Dm = np.empty((6, 6))
+    R = np.empty((3, 3))
+    S = np.empty((3, 3))
     nu = np.empty(6)
     g = np.empty(6)
     for b in range(eta.shape[0]):
@@ -261,13 +283,9 @@ def inertial_matrices(eta, eta_dot, M, D_L, D_Q, W, Bf, rg, rb, M_eta, C_eta, D_
         cp, sp = np.cos(psi), np.sin(psi)
         tt = st / ct
         # R and T⁻¹ (Fossen eqs. 2.18, 2.42); J⁻¹ = blockdiag(Rᵀ, T⁻¹)
-        R = np.array(
-            [
-                [cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st],
-                [sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf],
-                [-st, ct * sf, ct * cf],
-            ]
-        )
+        R[0, 0], R[0, 1], R[0, 2] = cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st
+        R[1, 0], R[1, 1], R[1, 2] = sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf
+        R[2, 0], R[2, 1], R[2, 2] = -st, ct * sf, ct * cf
         for i in range(3):
             for j in range(3):
                 Jinv[i, j] = R[j, i]
@@ -281,7 +299,9 @@ def inertial_matrices(eta, eta_dot, M, D_L, D_Q, W, Bf, rg, rb, M_eta, C_eta, D_
             nu[i] = acc
         p, q, r = nu[3], nu[4], nu[5]
         # J̇ = blockdiag(R S(ω), Ṫ) with Θ̇ = η̇[3:]
-        S = np.array([[0.0, -r, q], [r, 0.0, -p], [-q, p, 0.0]])
+        S[0, 0], S[0, 1], S[0, 2] = 0.0, -r, q
+        S[1, 0], S[1, 1], S[1, 2] = r, 0.0, -p
+        S[2, 0], S[2, 1], S[2, 2] = -q, p, 0.0
         for i in range(3):
             for j in range(3):
                 acc = 0.0
@@ -312,43 +332,30 @@ def inertial_matrices(eta, eta_dot, M, D_L, D_Q, W, Bf, rg, rb, M_eta, C_eta, D_
             for j in range(3):
                 C[3 + i, j] = C[i, 3 + j]
         C[3, 4], C[3, 5], C[4, 3], C[4, 5], C[5, 3], C[5, 4] = c2, -c1, -c2, c0, c1, -c0
-        # X = C − M J⁻¹ J̇
+        # X = C − M J⁻¹ J̇ (J⁻¹ and J̇ are block diagonal, so is their product)
         for i in range(6):
             for j in range(6):
-                Y[i, j] = 0.0
-                for k in range(6):
-                    Y[i, j] += Jinv[i, k] * Jdot[k, j]
+                acc = 0.0
+                if (i < 3) == (j < 3):
+                    k0 = 0 if i < 3 else 3
+                    for k in range(k0, k0 + 3):
+                        acc += Jinv[i, k] * Jdot[k, j]
+                Y[i, j] = acc
         for i in range(6):
             for j in range(6):
+                k0 = 0 if j < 3 else 3
                 acc = C[i, j]
-                for k in range(6):
+                for k in range(k0, k0 + 3):
                     acc -= M[i, k] * Y[k, j]
                 X[i, j] = acc
-        # sandwiches J⁻ᵀ A J⁻¹
-        for which in range(3):
-            for i in range(6):
-                for j in range(6):
-                    acc = 0.0
-                    for k in range(6):
-                        if which == 0:
-                            a = M[i, k]
-                        elif which == 1:
-                            a = X[i, k]
-                        else:
-                            a = D_L[i, k] + (D_Q[i] * abs(nu[i]) if i == k else 0.0)
-                        acc += a * Jinv[k, j]
-                    Y[i, j] = acc
-            for i in range(6):
-                for j in range(6):
-                    acc = 0.0
-                    for k in range(6):
-                        acc += Jinv[k, i] * Y[k, j]
-                    if which == 0:
-                        M_eta[b, i, j] = acc
-                    elif which == 1:
-                        C_eta[b, i, j] = acc
-                    else:
-                        D_eta[b, i, j] = acc
+        # sandwiches J⁻ᵀ A J⁻¹; J⁻¹ is block diagonal, so every product sums over one 3-block
+        for i in range(6):
+            for j in range(6):
+                Dm[i, j] = D_L[i, j]
+            Dm[i, i] += D_Q[i] * abs(nu[i])
+        _sandwich(M, Jinv, Y, M_eta[b])
+        _sandwich(X, Jinv, Y, C_eta[b])
+        _sandwich(Dm, Jinv, Y, D_eta[b])
         # restoring (Fossen eq. 4.6), then g_η = J⁻ᵀ g
         for i in range(6):
             g[i] = 0.0
