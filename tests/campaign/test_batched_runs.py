@@ -93,3 +93,24 @@ def test_campaign_rows_equal_the_metrics_of_single_runs(tmp_path):
         for k, v in one.metrics.items():
             if k != "status":
                 assert row[f"m_{k}"] == pytest.approx(float(v), rel=1e-10, abs=1e-12, nan_ok=True), k
+
+
+def test_time_series_are_stored_per_batch_with_the_run_indices(tmp_path):
+    import xarray as xr
+
+    from auvftc.campaign.runner import run_campaign
+
+    base = tmp_path / "base.yaml"
+    base.write_text(SCEN)
+    spec = tmp_path / "camp.yaml"
+    spec.write_text(CAMP.format(base=base).replace("runs: 7", "runs: 5").replace("batch_size: 7", "batch_size: 3") + "timeseries: true\n")
+    run_campaign(spec, tmp_path / "out", workers=1)
+    files = sorted((tmp_path / "out" / "timeseries").glob("*.nc"))
+    assert [f.name for f in files] == ["batch-00000-soft.nc", "batch-00000-stiff.nc", "batch-00001-soft.nc", "batch-00001-stiff.nc"]
+    camp = load_campaign(spec)
+    with xr.open_dataset(files[2]) as ds:
+        assert ds["run"].values.tolist() == [3, 4]
+        assert ds["eta"].dims == ("run", "time", "dof") and "diag_s" not in ds  # PD logs no sliding surface
+        one = build(scenario_from_text(yaml.safe_dump(camp.scenario_data("soft", 4)), "single")).run()
+        np.testing.assert_allclose(ds["eta"].sel(run=4).values, one.eta, rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(ds["u_applied"].sel(run=4).values, one.u_applied, rtol=1e-10, atol=1e-12)

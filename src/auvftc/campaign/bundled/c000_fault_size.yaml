@@ -9,4 +9,4 @@ parameters:
   actuators.faults[0].onset: uniform(10.0, 40.0)
 runs: 40
 seed: 2000
-batch_size: 4
+batch_size: 20

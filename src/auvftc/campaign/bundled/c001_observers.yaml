@@ -10,4 +10,4 @@ parameters:
   actuators.faults[0].onset: uniform(10.0, 40.0)
 runs: 20
 seed: 2001
-batch_size: 2
+batch_size: 10

@@ -10,4 +10,4 @@ parameters:
   environment.current.w_mean: normal(-0.8, 0.2)         # mean of the Gauss–Markov driving noise
 runs: 100
 seed: 2002
-batch_size: 4
+batch_size: 50

@@ -14,4 +14,4 @@ parameters:
   vehicle.uncertainty.damping: uniform(0.0, 0.2)
 runs: 40
 seed: 2003
-batch_size: 4
+batch_size: 20

@@ -11,4 +11,4 @@ parameters:
   actuators.faults[0].offset[3]: uniform(0.0, 40.0)         # additive roll fault (N m)
 runs: 10
 seed: 2004
-batch_size: 1
+batch_size: 5
