@@ -9,6 +9,7 @@ import math
 import numpy as np
 import pytest
 
+from auvftc import filters
 from auvftc.filters import FirstOrderLowPass, MovingAverage, WaveletDenoiser
 from auvftc.sensors import CHANNEL_INDEX
 
@@ -56,6 +57,26 @@ def test_batch_equals_separate_runs(make):
     together = run(make(), ys)
     for i in range(4):
         np.testing.assert_allclose(together[:, i], run(make(), ys[:, i]), rtol=0, atol=1e-12)
+
+
+def test_wavelet_batch_across_kernel_blocks_equals_separate_runs():
+    """The compiled path takes runs in blocks of _LANES: a batch spanning blocks (12 standard
+    channels, angles crossing +-pi, an unmeasured channel, a dropout) equals separate filters."""
+    runs = filters._LANES + 5
+    n = 160
+    ys = rng.standard_normal((n, runs, 12))
+    ys[..., 3:6] = _wrap(ys[..., 3:6] + 0.05 * np.arange(n)[:, None, None])
+    ys[:, :, CHANNEL_INDEX["w"]] = np.nan
+    ys[90:93, ::3, CHANNEL_INDEX["x"]] = np.nan
+    f = WaveletDenoiser()
+    assert f._compiled is not None
+    together = run(f, ys)
+    for i in range(runs):
+        alone = run(WaveletDenoiser(), ys[:, i])
+        np.testing.assert_array_equal(np.isnan(together[:, i]), np.isnan(alone))
+        diff = np.nan_to_num(together[:, i] - alone)
+        diff[:, 3:6] = _wrap(diff[:, 3:6])
+        np.testing.assert_allclose(diff, 0.0, rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize("make", FILTERS)

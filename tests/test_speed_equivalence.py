@@ -8,7 +8,15 @@ import pytest
 import pywt
 
 from auvftc import faults as F
-from auvftc.filters import WaveletDenoiser, _median_time, _unwrap_time
+from auvftc.filters import (
+    WaveletDenoiser,
+    _load_window,
+    _median_network,
+    _median_time,
+    _unwrap_last,
+    _unwrap_time,
+    _wrap_scalar,
+)
 from auvftc.references import HydrothermalSurvey
 from auvftc.rotations import wrap_angle
 from auvftc.sensors import ANGLE_CHANNELS, CHANNEL_INDEX, CHANNELS
@@ -81,10 +89,122 @@ def test_wavelet_denoiser_matches_wavedec_waverec(kw, batch):
     ys = _signal(rng, batch, kw.get("window", 64) + 40)
     ref = reference_denoiser(ys, **kw)
     filt = WaveletDenoiser(**kw)
+    filt._compiled = None  # the pywt path (the compiled one is checked to round-off below)
     for k, (y, r) in enumerate(zip(ys, ref)):
         out = filt(y)
         assert out.shape == r.shape
         assert out.tobytes() == r.tobytes(), f"sample {k}"
+
+
+KERNEL_CASES = [
+    {},
+    {"threshold": "hard"},
+    {"threshold": "hard", "wavelet": "db2", "level": 4, "window": 50, "mode": "reflect"},
+    {"wavelet": "sym5", "level": 2, "window": 40, "channels": ["psi", "x", "u"]},
+    {"wavelet": "coif2", "level": 3, "window": 96, "mode": "constant"},
+    {"wavelet": "haar", "level": 1, "window": 17, "mode": "zero"},
+    {"wavelet": "db4", "level": 3, "window": 65, "mode": "zero", "threshold": "hard"},
+    {"wavelet": "bior3.5", "level": 2, "window": 64, "mode": "periodic"},
+    {"wavelet": "db3", "level": 2, "window": 40, "mode": "periodic"},
+    {"wavelet": "db10", "level": 1, "window": 45},
+]
+
+
+def _hostile_signal(rng, batch, window):
+    """_signal over 2 windows + 40 samples, with inf samples and an angle outside [-pi, pi)."""
+    ys = _signal(rng, batch, 2 * window + 40)
+    k = window + 10
+    ys[k][..., 1] = np.inf  # a plain channel: no NaN in its window, the transform sees inf
+    ys[k + 3][..., 2] = -np.inf
+    ys[k + 5][..., 4] = np.inf  # an angle: its unwrapped window holds NaN, raw output
+    ys[k - 20][..., 5] = 12.0  # an angle jump > 3 pi: the general remainder of the unwrap
+    return ys
+
+
+def _assert_matches(out, ref, names, scale, what):
+    """out == ref to rtol 1e-12, atol 1e-12 scale, NaN and inf in the same places; angle
+    columns compared through their wrapped difference (a round-off may flip pi to -pi)."""
+    assert out.shape == ref.shape, what
+    np.testing.assert_array_equal(np.isnan(out), np.isnan(ref), err_msg=what)
+    np.testing.assert_array_equal(np.isposinf(out), np.isposinf(ref), err_msg=what)
+    np.testing.assert_array_equal(np.isneginf(out), np.isneginf(ref), err_msg=what)
+    fin = np.isfinite(ref)
+    diff = np.subtract(out, ref, out=np.zeros_like(ref), where=fin)
+    ang = [i for i, c in enumerate(names) if c in ANGLE_CHANNELS]
+    diff[..., ang] = wrap_angle(diff[..., ang])
+    tol = 1e-12 * scale + 1e-12 * np.abs(np.where(fin, ref, 0.0))
+    assert np.all(np.abs(diff) <= tol), f"{what}: max |diff| {np.max(np.abs(diff))}"
+
+
+@pytest.mark.parametrize("kw", KERNEL_CASES)
+@pytest.mark.parametrize("batch", [(), (3,), (7, 2)])
+def test_compiled_wavelet_denoiser_matches_wavedec_waverec(kw, batch):
+    """DESIGN.md §7: the numba kernel agrees with steps 1-4 done by pywt.wavedec / waverec to round-off."""
+    rng = np.random.default_rng(len(str(kw)) + 7 * len(batch))
+    ys = _hostile_signal(rng, batch, kw.get("window", 64))
+    with np.errstate(invalid="ignore"):  # wrap_angle(inf) in the reference's unwrap
+        ref = reference_denoiser(ys, **kw)
+    filt = WaveletDenoiser(**kw)
+    assert filt._compiled is not None
+    scale = max(np.max(np.abs(y[np.isfinite(y)])) for y in ys)
+    for k, (y, r) in enumerate(zip(ys, ref)):
+        _assert_matches(filt(y), r, CHANNELS, scale, f"sample {k}")
+
+
+@pytest.mark.parametrize("mode", pywt.Modes.modes)
+def test_compiled_path_covers_the_index_modes(mode):
+    filt = WaveletDenoiser(mode=mode)
+    assert (filt._compiled is not None) == (mode in ("symmetric", "reflect", "periodic", "constant", "zero"))
+
+
+def test_kernel_wrap_matches_wrap_angle_bitwise():
+    pi, tau = np.pi, 2 * np.pi
+    special = [0.0, -0.0, pi, -pi, tau, -tau, 3 * pi, -3 * pi, 1e-300, -1e-300, 1e300, -1e300, np.inf, -np.inf, np.nan]
+    near = [np.nextafter(v, d) for v in (pi, -pi, 3 * pi, -3 * pi, tau, -tau) for d in (-np.inf, np.inf)]
+    x = np.concatenate([special, near, np.random.default_rng(3).uniform(-40, 40, 20000)])
+    got = np.array([_wrap_scalar(v) for v in x])
+    with np.errstate(invalid="ignore"):
+        assert got.tobytes() == wrap_angle(x).tobytes()
+
+
+def test_kernel_window_unwrap_matches_unwrap_last_bitwise():
+    """The kernel's unwrap (a fast remainder for differences in (-3 pi, 3 pi)) is _unwrap_last's;
+    lanes that are not angles are copied."""
+    rng = np.random.default_rng(4)
+    N, runs = 64, 40
+    pi = np.pi
+    x = wrap_angle(np.cumsum(rng.normal(scale=2.0, size=(runs, N)), axis=-1))
+    x[0] = np.linspace(-pi, pi - 1e-9, N)  # differences at the fast-path edges
+    x[1, ::2], x[1, 1::2] = -pi, np.nextafter(pi, 0)
+    x[2, 10] = 20.0  # a lane on the general path
+    x[3, 5] = np.nan
+    x[4, 7] = -np.inf
+    ang = np.ones(runs, dtype=bool)
+    ang[30:] = False
+    x[35, 3] = 50.0  # not an angle: copied, and not sent down the general path
+    tile = np.zeros((2 * N, runs))
+    tile[:N] = tile[N:] = x.T
+    V = np.zeros((N + 1, runs))
+    _load_window(tile, 0, runs, ang, V, np.zeros(runs))
+    with np.errstate(invalid="ignore"):
+        expect = np.where(ang[:, None], _unwrap_last(x), x)
+    assert V[:N].T.tobytes() == expect.tobytes()
+
+
+@pytest.mark.parametrize("n", list(range(1, 80)) + [130])
+def test_median_network_gives_np_sort_median(n):
+    rng = np.random.default_rng(n)
+    net = _median_network(n)
+    for trial in range(6):
+        x = rng.integers(0, 4, n).astype(float) if trial % 2 else rng.normal(size=n)
+        if trial >= 4:
+            x[rng.integers(0, n, 1 + n // 3)] = np.nan  # NaN sorts last, as in np.sort
+        t = x.copy()
+        for i, j in net:
+            if t[j] < t[i] or t[i] != t[i]:
+                t[i], t[j] = t[j], t[i]
+        med = [n // 2] if n % 2 else [n // 2 - 1, n // 2]
+        np.testing.assert_array_equal(t[med], np.sort(x)[med])
 
 
 def test_hydrothermal_survey_matches_spline_calls():

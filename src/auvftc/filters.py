@@ -27,8 +27,10 @@ from __future__ import annotations
 
 from typing import Literal
 
+import numba as nb
 import numpy as np
 import pywt
+from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from auvftc.rotations import wrap_angle
 from auvftc.sensors import ANGLE_CHANNELS, CHANNEL_INDEX, CHANNELS
@@ -77,6 +79,379 @@ def _median_time(a: np.ndarray) -> np.ndarray:
     if m % 2:
         return s[..., m // 2 : m // 2 + 1, :]
     return 0.5 * (s[..., m // 2 - 1 : m // 2, :] + s[..., m // 2 : m // 2 + 1, :])
+
+
+# --------------------------------------------------------------------------
+# Compiled path of WaveletDenoiser (numba, DESIGN.md §7)
+# --------------------------------------------------------------------------
+#
+# The kernel computes the last reconstructed sample of steps 1-4 of WaveletDenoiser for every
+# (run, channel) from tables built once in __init__: each dwt coefficient it needs is a list of
+# F (filter value, row) terms summed in pywt's order, each reconstructed sample a sum over F/2
+# coefficients of a and of d (pywt's valid upsampling convolution). The NumPy/pywt path of
+# WaveletDenoiser is the reference; tests/test_speed_equivalence.py checks the two agree.
+
+# Extension modes the kernel implements: each reads samples inside the signal ("zero" reads
+# none), so every coefficient is a fixed list of (tap, sample) terms.
+_KERNEL_MODES = ("symmetric", "reflect", "periodic", "constant", "zero")
+_LANES = 64  # (channel, run) lanes per block in the kernel (its loops over a block vectorise)
+_TWO_PI = 2.0 * np.pi
+_FOUR_PI = 4.0 * np.pi
+
+
+def _extension_index(e: int, n: int, mode: str) -> int:
+    """Index of the sample that position e outside 0..n-1 of a length-n signal reads."""
+    if mode == "symmetric":  # half-sample symmetric, period 2n
+        m = e % (2 * n)
+        return m if m < n else 2 * n - 1 - m
+    if mode == "reflect":  # whole-sample symmetric, period 2n - 2
+        m = e % (2 * n - 2)
+        return m if m < n else 2 * n - 2 - m
+    if mode == "periodic":
+        return e % n
+    if mode == "constant":
+        return 0 if e < 0 else n - 1
+    raise ValueError(f"mode: no sample index for {mode!r}")
+
+
+def _dwt_terms(n: int, F: int, mode: str, k: int) -> list[tuple[int, int]]:
+    """(tap, sample) terms of output k of pywt.dwt on a length-n signal, in pywt's summation order.
+
+    Output k is the full convolution at i = 2k + 1, sum_j filt[j] x_ext[i - j]. pywt's
+    downsampling convolution first adds the taps that read past the right end (descending tap
+    index; ascending for "constant"), then those inside the signal (ascending), then those
+    before its start (ascending); "zero" leaves the outside taps out.
+    """
+    i = 2 * k + 1
+    right = [j for j in range(F) if i - j >= n]
+    inside = [j for j in range(F) if 0 <= i - j < n]
+    left = [j for j in range(F) if i - j < 0]
+    if mode == "zero":
+        return [(j, i - j) for j in inside]
+    if mode != "constant":
+        right.reverse()
+    outside = lambda js: [(j, _extension_index(i - j, n, mode)) for j in js]  # noqa: E731
+    return outside(right) + [(j, i - j) for j in inside] + outside(left)
+
+
+def _median_network(n: int) -> np.ndarray:
+    """Comparators (i, j), i < j, that bring the median of n values to positions n//2 (and n//2 - 1).
+
+    Batcher's odd-even merge sort (Knuth, TAOCP vol. 3, §5.3.4) on the next power of two,
+    without the comparators that touch the padding (padding with +inf leaves them idle) and
+    without those the median positions do not depend on.
+    """
+    P = 1
+    while P < n:
+        P *= 2
+    pairs = []
+    p = 1
+    while p < P:
+        k = p
+        while k >= 1:
+            for j in range(k % p, P - k, 2 * k):
+                for i in range(min(k, P - j - k)):
+                    if (i + j) // (2 * p) == (i + j + k) // (2 * p) and i + j + k < n:
+                        pairs.append((i + j, i + j + k))
+            k //= 2
+        p *= 2
+    live = {n // 2, n // 2 - 1} if n % 2 == 0 else {n // 2}
+    kept = []
+    for a, b in reversed(pairs):
+        if a in live or b in live:
+            kept.append((a, b))
+            live.update((a, b))
+    return np.array(kept[::-1], dtype=np.int64).reshape(-1, 2)
+
+
+def _compiled_plan(
+    w: pywt.Wavelet, N: int, L: int, mode: str, rec: list | None, soft: bool, root: float
+) -> tuple | None:
+    """The tables of :func:`_wavelet_kernel` (its arguments after the state), or None if it does not apply.
+
+    Row layout: V holds the window (rows 0..N-1), a zero row (N), a_1..a_L, the reconstructed
+    a_{L-1}..a_1 and the output row; D holds d_1..d_L. Only the coefficients the output depends
+    on are computed (rec, see WaveletDenoiser._read_plan), plus all of d_1 for the median.
+    """
+    if mode not in _KERNEL_MODES or rec is None:
+        return None
+    F = w.dec_len
+    n = [N]
+    for _ in range(L):
+        n.append(pywt.dwt_coeff_len(n[-1], F, mode))
+    if mode == "reflect" and min(n[:L]) < 2:
+        return None
+    zero_row = N
+    va, vr, vd = [0] * (L + 1), [0] * (L + 1), [0] * (L + 1)
+    nv = N + 1
+    for lev in range(1, L + 1):
+        va[lev], nv = nv, nv + n[lev]
+    for lev in range(L - 1, 0, -1):
+        vr[lev], nv = nv - rec[lev][0], nv + rec[lev][1] - rec[lev][0] + 1
+    final, nv = nv, nv + 1
+    nd = 0
+    for lev in range(1, L + 1):
+        vd[lev], nd = nd, nd + n[lev]
+    span = lambda lev: set(range(rec[lev][0], rec[lev][1] + 1))  # noqa: E731
+    need_a = [set() for _ in range(L + 1)]
+    need_d = [set()] + [span(lev) for lev in range(1, L + 1)]
+    need_a[L] = span(L)
+    need_d[1] = set(range(n[1]))  # all of d_1: its median sets the threshold
+    terms = {}
+    for lev in range(L, 0, -1):  # what each level reads of the one below
+        for k in need_a[lev] | need_d[lev]:
+            terms[lev, k] = _dwt_terms(n[lev - 1], F, mode, k)
+            if lev > 1:
+                need_a[lev - 1].update(s for _, s in terms[lev, k])
+    lo, hi = np.array(w.dec_lo), np.array(w.dec_hi)
+    dec_rows, dec_src, dec_clo, dec_chi = [], [], [], []
+    for lev in range(1, L + 1):
+        base = 0 if lev == 1 else va[lev - 1]
+        for k in sorted(need_a[lev] | need_d[lev]):
+            taps = [j for j, _ in terms[lev, k]]
+            pad = F - len(taps)  # "zero" mode: the outside taps add exact zeros
+            dec_rows.append((va[lev] + k if k in need_a[lev] else -1, vd[lev] + k if k in need_d[lev] else -1))
+            dec_src.append([base + s for _, s in terms[lev, k]] + [zero_row] * pad)
+            dec_clo.append(list(lo[taps]) + [0.0] * pad)
+            dec_chi.append(list(hi[taps]) + [0.0] * pad)
+    # reconstructed a_{l-1}[o] = (0 + sum_j rec_lo[2j + p] a_l[i - j]) + sum_j rec_hi[2j + p] d_l[i - j],
+    # p = o % 2, i = o // 2 + F/2 - 1, j = 0..F/2-1 (pywt.idwt: the a pass, then the d pass)
+    rec_rows = []
+    for lev in range(L, 0, -1):
+        outs = range(rec[lev - 1][0], rec[lev - 1][1] + 1) if lev > 1 else [N - 1]
+        a_base = va[L] if lev == L else vr[lev]
+        for o in outs:
+            i = o // 2 + F // 2 - 1
+            rec_rows.append((vr[lev - 1] + o if lev > 1 else final, a_base + i, vd[lev] + i, o % 2))
+    thr_rows = [vd[lev] + k for lev in range(1, L + 1) for k in sorted(span(lev))]
+    rl, rh = w.rec_lo, w.rec_hi
+    rec_phase = (tuple(rl[0::2]), tuple(rl[1::2]), tuple(rh[0::2]), tuple(rh[1::2]))
+    i64 = lambda a: np.array(a, dtype=np.int64)  # noqa: E731
+    return (
+        tuple(w.dec_lo),
+        rec_phase,
+        i64(dec_rows),
+        i64(dec_src),
+        np.array(dec_clo),
+        np.array(dec_chi),
+        i64(rec_rows),
+        i64(thr_rows),
+        _median_network(n[1]),
+        i64([nv, nd, n[1], vd[1], final, soft]),
+        float(root),
+    )
+
+
+@nb.njit(cache=True, inline="always")
+def _wrap_scalar(a):
+    # rotations.wrap_angle for one float: ((a + pi) mod 2 pi) - pi, the remainder as numpy's
+    # (fmod, then shifted into [0, 2 pi)), and a result rounded up to pi moved to -pi
+    r = np.fmod(a + np.pi, _TWO_PI)
+    if r != 0.0:
+        if r < 0.0:
+            r += _TWO_PI
+    else:
+        r = 0.0
+    w = r - np.pi
+    return w - _TWO_PI if w >= np.pi else w
+
+
+@nb.njit(cache=True)
+def _load_window(tile, pos, m, ang, V, cum):
+    # V[i] = the window of the block's lanes (tile (2N, W)), oldest first; angle lanes (ang,
+    # per lane of the block) unwrapped along time as _unwrap_last does: u[0] = x[0],
+    # u[i] = (w[1] + ... + w[i]) + x[0], w[i] = wrap_angle(x[i] - x[i-1])
+    N = tile.shape[0] // 2
+    nang = 0
+    for bb in range(m):
+        nang += ang[bb]
+    if nang == 0:
+        for i in range(N):
+            for bb in range(m):
+                V[i, bb] = tile[pos + i, bb]
+        return
+    for bb in range(m):
+        V[0, bb] = tile[pos, bb]
+        cum[bb] = 0.0  # 0 + w[1] = w[1]: w is never -0.0
+    slow = 0
+    for i in range(1, N):
+        for bb in range(m):
+            x = tile[pos + i, bb]
+            v = (x - tile[pos + i - 1, bb]) + np.pi
+            # v mod 2 pi for v in (-2 pi, 4 pi): exact for v >= 0, v + 2 pi below (as fmod + shift)
+            r = v - _TWO_PI if v >= _TWO_PI else (v if v >= 0.0 else v + _TWO_PI)
+            w = r - np.pi
+            w = w - _TWO_PI if w >= np.pi else w
+            cum[bb] += w
+            a = ang[bb]
+            V[i, bb] = cum[bb] + V[0, bb] if a else x
+            slow += a & ((v <= -_TWO_PI) | (v >= _FOUR_PI) | (v != v))
+    if slow:  # an angle difference outside (-3 pi, 3 pi), inf or NaN: the general remainder
+        for bb in range(m):
+            if ang[bb]:
+                c = 0.0
+                for i in range(1, N):
+                    c += _wrap_scalar(tile[pos + i, bb] - tile[pos + i - 1, bb])
+                    V[i, bb] = c + V[0, bb]
+
+
+@nb.njit(cache=True)
+def _decompose(V, D, m, dec_lo, dec_rows, dec_src, dec_clo, dec_chi):
+    # each needed a_l[k] -> V[ra], d_l[k] -> D[rd]: sum_j c[j] V[src[j]], terms in pywt's order
+    F = len(dec_lo)  # a compile-time constant: the tap loops unroll and the lane loops vectorise
+    for jb in range(dec_rows.shape[0]):
+        ra, rd = dec_rows[jb, 0], dec_rows[jb, 1]
+        src = to_fixed_tuple(dec_src[jb], F)
+        cl = to_fixed_tuple(dec_clo[jb], F)
+        ch = to_fixed_tuple(dec_chi[jb], F)
+        if ra >= 0 and rd >= 0:
+            for bb in range(m):
+                sa = 0.0
+                sd = 0.0
+                for j in range(F):
+                    x = V[src[j], bb]
+                    sa += cl[j] * x
+                    sd += ch[j] * x
+                V[ra, bb] = sa
+                D[rd, bb] = sd
+        elif ra >= 0:
+            for bb in range(m):
+                sa = 0.0
+                for j in range(F):
+                    sa += cl[j] * V[src[j], bb]
+                V[ra, bb] = sa
+        else:
+            for bb in range(m):
+                sd = 0.0
+                for j in range(F):
+                    sd += ch[j] * V[src[j], bb]
+                D[rd, bb] = sd
+
+
+@nb.njit(cache=True)
+def _universal_threshold(D, T, m, net, dims, root, lam):
+    # lam = median(|d_1|) / 0.6745 * sqrt(2 ln N) per lane (step 2); the median by a comparator
+    # network with NaN sorted last, as np.sort
+    n1, d1 = dims[2], dims[3]
+    for k in range(n1):
+        for bb in range(m):
+            T[k, bb] = abs(D[d1 + k, bb])
+    for p in range(net.shape[0]):
+        i, j = net[p, 0], net[p, 1]
+        for bb in range(m):
+            a = T[i, bb]
+            b = T[j, bb]
+            swap = (b < a) | (a != a)
+            T[i, bb] = b if swap else a
+            T[j, bb] = a if swap else b
+    h = n1 // 2
+    for bb in range(m):
+        med = T[h, bb] if n1 % 2 else 0.5 * (T[h - 1, bb] + T[h, bb])
+        lam[bb] = med / _MAD_TO_SIGMA * root
+
+
+@nb.njit(cache=True)
+def _shrink(D, m, thr_rows, lam, soft):
+    # step 3 on the rows the output reads: soft sign(d) max(|d| - lam, 0), hard d 1{|d| > lam}
+    # (np.sign and np.maximum semantics: NaN propagates)
+    for r in thr_rows:
+        if soft:
+            for bb in range(m):
+                d = D[r, bb]
+                t = abs(d) - lam[bb]
+                t = t if (t >= 0.0) | (t != t) else 0.0
+                s = 1.0 if d > 0.0 else (-1.0 if d < 0.0 else (0.0 if d == 0.0 else d))
+                D[r, bb] = s * t
+        else:
+            for bb in range(m):
+                d = D[r, bb]
+                D[r, bb] = d if abs(d) > lam[bb] else 0.0
+
+
+@nb.njit(cache=True)
+def _reconstruct(V, D, m, rec_phase, rec_rows):
+    # step 4 at the samples the output reads, level L down to the output row
+    F2 = len(rec_phase[0])
+    for jr in range(rec_rows.shape[0]):
+        ro, ra, rd = rec_rows[jr, 0], rec_rows[jr, 1], rec_rows[jr, 2]
+        if rec_rows[jr, 3] == 0:
+            ga, gd = rec_phase[0], rec_phase[2]
+        else:
+            ga, gd = rec_phase[1], rec_phase[3]
+        for bb in range(m):
+            sa = 0.0
+            sd = 0.0
+            for j in range(F2):
+                sa += ga[j] * V[ra - j, bb]
+                sd += gd[j] * D[rd - j, bb]
+            V[ro, bb] = (0.0 + sa) + sd
+
+
+@nb.njit(cache=True)
+def _wavelet_kernel(
+    y, cols, ang, buf, nancnt, state,
+    dec_lo, rec_phase, dec_rows, dec_src, dec_clo, dec_chi, rec_rows, thr_rows, net, dims, root,
+):  # fmt: skip
+    """One WaveletDenoiser step ([002] §12 reconstruction, steps 1-4) for runs y (B, n):
+    push the sample, return the output (B, n).
+
+    Each (selected channel c, run b) is a lane l = c B + b, and lanes go in blocks of W: buf
+    (blocks, 2N, W) is the ring buffer (each sample at k and k + N), nancnt and ang (blocks, W)
+    the NaN count of each window and the angle lanes, state = [next write position, samples
+    since reset]; the other arguments are the tables of _compiled_plan.
+    """
+    nrun = y.shape[0]
+    N = buf.shape[1] // 2
+    W = buf.shape[2]
+    pos, count = state[0], state[1]
+    out = y.copy()
+    for c in range(cols.size):
+        for b in range(nrun):
+            v = y[b, cols[c]]
+            k, bb = divmod(c * nrun + b, W)
+            if count >= N and np.isnan(buf[k, pos, bb]):
+                nancnt[k, bb] -= 1
+            if np.isnan(v):
+                nancnt[k, bb] += 1
+            buf[k, pos, bb] = v
+            buf[k, pos + N, bb] = v
+    pos = pos + 1 if pos + 1 < N else 0
+    count += 1
+    state[0] = pos
+    state[1] = count
+    lanes = cols.size * nrun
+    if count < N or lanes == 0:
+        return out
+    V = np.empty((dims[0], W))
+    V[N] = 0.0  # the zero row ("zero" mode padding); every other row is written before it is read
+    D = np.empty((dims[1], W))
+    T = np.empty((dims[2], W))
+    lam = np.empty(W)
+    cum = np.empty(W)
+    bad = np.empty(W, dtype=np.bool_)
+    final, soft = dims[4], dims[5] != 0
+    for k in range(buf.shape[0]):
+        l0 = k * W
+        m = min(W, lanes - l0)
+        nbad = 0
+        for bb in range(m):
+            bad[bb] = nancnt[k, bb] > 0
+            nbad += bad[bb]
+        if nbad == m:
+            continue  # every window holds a NaN: raw samples, already in out
+        _load_window(buf[k], pos, m, ang[k], V, cum)
+        for bb in range(m):  # a NaN anywhere in an unwrapped window reaches its last sample
+            bad[bb] = np.isnan(V[N - 1, bb]) if ang[k, bb] else bad[bb]
+        _decompose(V, D, m, dec_lo, dec_rows, dec_src, dec_clo, dec_chi)
+        _universal_threshold(D, T, m, net, dims, root, lam)
+        _shrink(D, m, thr_rows, lam, soft)
+        _reconstruct(V, D, m, rec_phase, rec_rows)
+        for bb in range(m):
+            if not bad[bb]:
+                c, b = divmod(l0 + bb, nrun)
+                v = V[final, bb]
+                out[b, cols[c]] = _wrap_scalar(v) if ang[k, bb] else v
+    return out
 
 
 class _ChannelFilter:
@@ -262,6 +637,10 @@ class WaveletDenoiser(_Buffered):
         self.mode = mode
         self._root = np.sqrt(2.0 * np.log(self.window))
         self._plan = self._tail_plan()
+        # tables of the compiled path, or None: the pywt path
+        self._compiled = _compiled_plan(
+            self._wavelet, self.window, self.level, mode, self._read_plan(), threshold == "soft", self._root
+        )
 
     # Implementation notes (speed, DESIGN.md §7; the result is bit-identical to steps 1-4 with
     # pywt.wavedec / pywt.waverec on the (..., N, n) history, except possibly the sign bit of a
@@ -282,16 +661,16 @@ class WaveletDenoiser(_Buffered):
     #   always computed in full (its median sets the threshold). See _tail_plan.
     # * NaN bookkeeping: a per-column count of NaN samples in the window replaces
     #   np.isnan(history).any(); angle columns are checked on their unwrapped history.
+    # * Compiled path (_wavelet_kernel, for the modes in _KERNEL_MODES, the default): the same
+    #   steps in numba, the (channel, run) pairs as lanes of its vectorised loops, computing
+    #   all of d_1 and only the coefficients the output reads (_read_plan), each summed term
+    #   by term in pywt's order (bit for bit equal to this path on x86-64, where neither pywt
+    #   nor numba fuses multiply-adds; tests/test_speed_equivalence.py checks agreement to
+    #   round-off). Setting _compiled = None on a new filter selects this path.
 
-    def _tail_plan(self) -> tuple | None:
-        """Index plan of the tail computation, or None for the full transform (wrapping modes).
-
-        Returns (rec, starts): rec[l] = (lo, hi), the indices of the level-l coefficients
-        that the output sample reads (l = 1..level); starts[l] = the even index of a_{l-1}
-        from which level l's dwt input is taken (0 = the whole signal).
-        """
-        if self.mode in _WRAPPING_MODES:
-            return None
+    def _read_plan(self) -> list | None:
+        """rec[l] = (lo, hi), the indices of the level-l coefficients that the output sample
+        reads (l = 1..level; rec[0] = None), or None if the reconstruction does not fit."""
         F = self._wavelet.dec_len
         R = self._wavelet.rec_len
         if R % 2 or R != F:
@@ -308,6 +687,24 @@ class WaveletDenoiser(_Buffered):
             if hi > n[lev] - 1 or hi - lo + 1 < R // 2:
                 return None
             rec[lev] = (lo, hi)
+        return rec
+
+    def _tail_plan(self) -> tuple | None:
+        """Index plan of the tail computation, or None for the full transform (wrapping modes).
+
+        Returns (rec, starts): rec as :meth:`_read_plan`; starts[l] = the even index of a_{l-1}
+        from which level l's dwt input is taken (0 = the whole signal).
+        """
+        if self.mode in _WRAPPING_MODES:
+            return None
+        rec = self._read_plan()
+        if rec is None:
+            return None
+        F = self._wavelet.dec_len
+        N, L = self.window, self.level
+        n = [N]
+        for _ in range(L):
+            n.append(pywt.dwt_coeff_len(n[-1], F, self.mode))
         starts = [0] * (L + 1)
         need = rec[L][0]  # first output of level L that is needed (a_L and d_L)
         for lev in range(L, 1, -1):
@@ -320,18 +717,32 @@ class WaveletDenoiser(_Buffered):
         return rec, starts
 
     def _allocate(self, batch: tuple[int, ...], n: int) -> None:
-        self._tbuf = np.empty(batch + (n, 2 * self.window))
-        self._nanbuf = np.zeros(batch + (n, self.window), dtype=bool)
-        self._nancount = np.zeros(batch + (n,), dtype=np.intp)
         self._pos = 0
         self._count = 0
         self._all_cols = self.channels is None
+        if self._compiled is not None:
+            runs = int(np.prod(batch, dtype=np.int64))
+            lanes = n * runs  # lane c * runs + b: channel c of run b, in blocks of W lanes
+            W = max(1, min(_LANES, lanes))
+            blocks = -(-lanes // W)
+            ang = np.zeros(blocks * W, dtype=np.bool_)
+            ang[:lanes] = np.repeat(np.isin(np.arange(n), self._ang), runs)
+            ang = ang.reshape(blocks, W)
+            buf = np.zeros((blocks, 2 * self.window, W))
+            nancnt = np.zeros((blocks, W), dtype=np.int64)
+            state = np.zeros(2, dtype=np.int64)
+            self._kargs = (self._cols.astype(np.int64), ang, buf, nancnt, state) + self._compiled
+            return
+        self._tbuf = np.empty(batch + (n, 2 * self.window))
+        self._nanbuf = np.zeros(batch + (n, self.window), dtype=bool)
+        self._nancount = np.zeros(batch + (n,), dtype=np.intp)
 
     def reset(self) -> None:
         super().reset()
         self._tbuf = None
         self._nanbuf = None
         self._nancount = None
+        self._kargs = None
 
     def _push(self, x: np.ndarray) -> None:
         pos, w = self._pos, self.window
@@ -396,6 +807,15 @@ class WaveletDenoiser(_Buffered):
     def __call__(self, y: np.ndarray) -> np.ndarray:
         """Push the newest sample ``y`` (..., n) and return the denoised sample (..., n)."""
         y = np.asarray(y, dtype=float)
+        if self._compiled is None:
+            return self._call_reference(y)
+        if y.shape != self._shape:
+            self._prepare(y)  # first call since reset (allocates), else raises
+        out = _wavelet_kernel(np.ascontiguousarray(y).reshape(-1, y.shape[-1]), *self._kargs)
+        return out.reshape(y.shape)
+
+    def _call_reference(self, y: np.ndarray) -> np.ndarray:
+        """:meth:`__call__` with pywt (the reference of the compiled path)."""
         x = self._prepare(y)
         self._push(x)
         if self._count < self.window:
