@@ -131,4 +131,6 @@ class Allocator:
 
     def __call__(self, tau_s: np.ndarray) -> np.ndarray:
         """Thruster commands (..., m) for a desired force on the active DOFs (..., n)."""
+        if self.matrix.ndim > 2:  # one weighting per run (a merged batch, scenario.batch): (B, m, n)
+            return np.einsum("...ij,...j->...i", self.matrix, tau_s)
         return np.einsum("ij,...j->...i", self.matrix, tau_s)

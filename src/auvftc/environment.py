@@ -467,7 +467,7 @@ class GaussMarkovCurrent:
 
     def _velocity(self) -> np.ndarray:
         alpha, beta, d = self._dir
-        if beta is not self._beta or alpha != self.alpha:
+        if beta is not self._beta or alpha is not self.alpha:
             d = current_direction(self.alpha, self._beta)
             self._dir = (self.alpha, self._beta, d)
         return self._v[..., None] * d
@@ -594,7 +594,8 @@ class SinusoidalDisturbance(_Stateless):
     def value(self, t: float) -> np.ndarray:
         """τ(t) (6,) in the frame of the parameters (before any rotation)."""
         t = _time(t)
-        return self.offset + np.sum(self.amplitude * np.sin(self.omega * t + self.phase), axis=0)
+        # sum over the k sinusoids (axis −2: the parameters may carry a leading batch axis)
+        return self.offset + np.sum(self.amplitude * np.sin(self.omega * t + self.phase), axis=-2)
 
     def sample(self, t: float, eta: np.ndarray | None = None) -> np.ndarray:
         """Body-frame τ_d(t) (..., 6)."""
@@ -633,6 +634,9 @@ class PulseDisturbance(_Stateless):
         ``start`` and ``start + duration`` (s).
     """
 
+    #: merged-batch times (scenario.batch) are (B,) arrays: one start and duration per run
+    batch_rank = 0
+
     def __init__(self, force: list[float], start: float, duration: float) -> None:
         self.force = _dof_vector("force", force)
         self.start = _float("start", start)
@@ -640,15 +644,21 @@ class PulseDisturbance(_Stateless):
         self.onset = self.start
         self.end = self.start + self.duration
 
-    def active(self, t: float) -> bool:
-        """Whether the pulse is on at ``t``."""
+    def active(self, t: float) -> bool | np.ndarray:
+        """Whether the pulse is on at ``t`` (one flag per run for the per-run times of a merged batch)."""
         t = _time(t)
-        return self.start - _T_EPS <= t < self.end - _T_EPS
+        if type(self.start) is float and type(self.end) is float:
+            return self.start - _T_EPS <= t < self.end - _T_EPS
+        return (self.start - _T_EPS <= t) & (t < self.end - _T_EPS)
 
     def sample(self, t: float, eta: np.ndarray | None = None) -> np.ndarray:
         """τ_d(t) (..., 6)."""
         shape = _out_shape(self.batch_shape, _eta(eta))
-        tau = self.force if self.active(t) else np.zeros(_NDOF)
+        on = self.active(t)
+        if isinstance(on, bool):
+            tau = self.force if on else np.zeros(_NDOF)
+        else:
+            tau = np.where(on[..., None], self.force, 0.0)
         return _broadcast_copy(tau, shape + (_NDOF,))
 
 
@@ -691,6 +701,9 @@ class PlumeDisturbance(_Stateless):
     above_only : bool, optional
         Apply the "above the vent" condition (default True); False uses L₁ ≤ D alone.
     """
+
+    #: merged-batch parameters (scenario.batch) are (B,) arrays: they act on one distance per run
+    batch_rank = 0
 
     def __init__(
         self,

@@ -453,6 +453,11 @@ class LossOfEffectiveness(_ThrusterFault):
         """k(t) = magnitude * p(t), shape ``broadcast(t.shape + (1,), magnitude.shape)``."""
         return self.magnitude * _col(self.profile_value(t))
 
+    def _fast(self, t) -> bool:
+        """The scalar path also needs a float time constant and ramp duration (not per-run arrays)."""
+        return (super()._fast(t) and not isinstance(self.time_constant, np.ndarray)
+                and not isinstance(self.ramp_duration, np.ndarray))
+
     def _scalar_profile(self, t: float) -> float:
         """profile_value(t) for a python float t: the same operations, without array overhead."""
         if not _scalar_active(t, self.onset, self.end):
@@ -501,9 +506,11 @@ class StuckThruster(_ThrusterFault):
         self.onset, self.end = _onset_end(onset, None)
         self.value = None if value is None else _array("value", value, len(self.thrusters))
         self._held: np.ndarray | None = None
+        self._captured: np.ndarray | None = None  # per run: held already (per-run onsets only)
 
     def reset(self) -> None:
         self._held = None
+        self._captured = None
 
     def apply(self, t, u) -> np.ndarray:
         u = self._select(u)
@@ -514,7 +521,17 @@ class StuckThruster(_ThrusterFault):
         if self.value is not None:
             stuck = np.broadcast_to(self.value, np.broadcast_shapes(self.value.shape, (len(self.thrusters),)))
             return self._put(u, np.where(_col(self.fault_active(t)), stuck, sel))
-        if _scalar_time(t, "StuckThruster") < self.onset:
+        ts = _scalar_time(t, "StuckThruster")
+        if not _plain(self.onset, self.end):
+            # per-run onsets of a merged batch (B,): each run holds the command of its first call at or after onset
+            on = np.asarray(self.fault_active(ts))[..., None]
+            if self._held is None:
+                self._held, self._captured = sel.copy(), on
+            else:
+                self._held = np.where(on & ~self._captured, sel, self._held)
+                self._captured = self._captured | on
+            return self._put(u, np.where(on, self._held, sel))
+        if ts < self.onset:
             return u.copy()
         if self._held is None:
             self._held = sel.copy()
@@ -726,6 +743,10 @@ class SensorBias(_SensorFault):
         p = slow(t, self.onset, self.t1, np.abs(self.bias), self.ripple, self.w1, self.w2, self.end)
         return np.sign(self.bias) * p
 
+    def _fast(self, t) -> bool:
+        """The scalar path also needs a float end of the slow ramp t1 (not per-run arrays)."""
+        return super()._fast(t) and not isinstance(self.t1, np.ndarray)
+
     def _scalar_offset(self, t: float):
         """offset(t) for a python float t: the same operations on the same values, without the
         array overhead of :func:`slow` (sign and magnitude of the bias cached per ``bias``)."""
@@ -785,6 +806,12 @@ class SensorFreeze(_SensorFault):
                 return np.where(_scalar_active(float(t), self.onset, self.end), self.value, y)
             return np.where(self.fault_active(t), self.value, y)
         ts = _scalar_time(t, "SensorFreeze")
+        if not _plain(self.onset, self.end):
+            # per-run windows of a merged batch (B,): the same rule run by run. The last value
+            # before onset is kept (the first value seen, if every call was at or after onset).
+            last = y.copy() if self._last is None else np.where(ts < self.onset, y, self._last)
+            self._last = last
+            return np.where(self.fault_active(ts), last, y)
         if ts < self.onset:
             self._last = y.copy()
             return y.copy()

@@ -140,6 +140,44 @@ def _broadcast_shape(name: str, *arrays: np.ndarray) -> tuple[int, ...]:
 
 
 # --------------------------------------------------------------------------
+# cubic pieces (splines), evaluated as scipy's PPoly evaluates them
+# --------------------------------------------------------------------------
+
+
+def _cubic_terms(c3, c2, c1, c0, s):
+    """Value, first and second derivative of c3 s³ + c2 s² + c1 s + c0 (numbers or arrays, elementwise).
+
+    The floating-point operations of scipy's ``evaluate_poly1`` in its order
+    (``res = res + c[k] * s**(k-nu) * prefactor``, powers of s built by repeated
+    products), so the results are bit-identical to ``spline(x, nu)``.
+    """
+    ss = s * s
+    f0 = (((0.0 + c0) + c1 * s) + c2 * ss) + c3 * (ss * s)
+    f1 = ((0.0 + c1) + (c2 * s) * 2.0) + (c3 * ss) * 3.0
+    f2 = (0.0 + c2 * 2.0) + (c3 * s) * 6.0
+    return f0, f1, f2
+
+
+def _piece(knots: np.ndarray, x) -> np.ndarray:
+    """Index of the piece of x for breakpoints ``knots`` (..., m+1), as scipy's PPoly finds it.
+
+    ``knots[i] <= x < knots[i+1]``, the last piece closed and the end pieces extended
+    (extrapolation); shape ``broadcast(x, knots[..., 0])``. Leading dims are batch dims.
+    """
+    m = knots.shape[-1] - 1
+    return np.clip(np.sum(knots <= np.asarray(x)[..., None], axis=-1) - 1, 0, m - 1)
+
+
+def _take(a: np.ndarray, i: np.ndarray, axis: int) -> np.ndarray:
+    """a at index i along the negative `axis`, i broadcast against the (batch) dims before that axis."""
+    nd = a.ndim + axis
+    lead = np.broadcast_shapes(np.shape(i), a.shape[:nd])
+    a = np.broadcast_to(a, lead + a.shape[nd:])
+    idx = np.broadcast_to(i, lead).reshape(lead + (1,) * -axis)
+    return np.take_along_axis(a, idx, axis=axis).squeeze(axis)
+
+
+# --------------------------------------------------------------------------
 # trajectories
 # --------------------------------------------------------------------------
 
@@ -206,9 +244,7 @@ class Sinusoid:
         self.rate = _dof_param("rate", zeros if rate is None else rate)
         if np.any(self.omega < 0):
             raise ValueError("omega: frequencies must be >= 0")
-        self._shape = _broadcast_shape(
-            "Sinusoid", self.offset, self.amplitude, self.omega, self.phase, self.rate
-        )
+        _broadcast_shape("Sinusoid", self.offset, self.amplitude, self.omega, self.phase, self.rate)
 
     def __call__(self, t: float) -> RefSample:
         t = float(t)
@@ -217,10 +253,11 @@ class Sinusoid:
         eta = self.offset + self.rate * t + self.amplitude * s
         eta_dot = self.rate + self.amplitude * self.omega * c
         eta_ddot = -self.amplitude * self.omega**2 * s
+        shape = eta.shape  # eta involves every parameter: their broadcast shape (batch..., 6)
         return RefSample(
-            np.broadcast_to(eta, self._shape).copy(),
-            np.broadcast_to(eta_dot, self._shape).copy(),
-            np.broadcast_to(eta_ddot, self._shape).copy(),
+            eta,
+            np.broadcast_to(eta_dot, shape).copy(),
+            np.broadcast_to(eta_ddot, shape).copy(),
         )
 
 
@@ -250,16 +287,13 @@ class Line:
         if not np.isfinite(t0):
             raise ValueError("t0: must be finite")
         self.t0 = float(t0)
-        self._shape = _broadcast_shape("Line", self.start, self.velocity)
+        _broadcast_shape("Line", self.start, self.velocity)
 
     def __call__(self, t: float) -> RefSample:
         t = float(t)
         eta = self.start + self.velocity * (t - self.t0)
-        return RefSample(
-            np.broadcast_to(eta, self._shape).copy(),
-            np.broadcast_to(self.velocity, self._shape).copy(),
-            np.zeros(self._shape),
-        )
+        shape = eta.shape  # broadcast(start, velocity, t0): (batch..., 6)
+        return RefSample(eta, np.broadcast_to(self.velocity, shape).copy(), np.zeros(shape))
 
 
 class FigureEight:
@@ -308,6 +342,10 @@ class FigureEight:
     the outputs then have shape ``batch + (6,)``.
     """
 
+    #: merged-batch parameters (scenario.batch) are (B,) arrays: each is one number per run,
+    #: written into one column of the (B, 6) outputs
+    batch_rank = 0
+
     def __init__(
         self,
         ax: float | np.ndarray = 2.0,
@@ -341,7 +379,7 @@ class FigureEight:
         if heading not in ("rate", "tangent"):
             raise ValueError(f"heading: must be 'rate' or 'tangent', got {heading!r}")
         self.heading = heading
-        self._batch = _broadcast_shape(
+        _broadcast_shape(
             "FigureEight",
             self.ax, self.ay, self.wx, self.wy, self.yaw_rate, self.x0, self.y0,
             self.z0, self.yaw0, self.phase_x, self.phase_y,
@@ -371,7 +409,9 @@ class FigureEight:
                 psi = np.where(speed2 > 0, wrap_angle(self.yaw0 + np.arctan2(yd, xd)), np.nan)
                 psid = cross / speed2
                 psidd = ((xd * yddd - yd * xddd) * speed2 - 2.0 * cross * (xd * xdd + yd * ydd)) / speed2**2
-        shape = self._batch + (_NDOF,)
+        # the batch shape of the outputs: that of every parameter, broadcast
+        batch = np.broadcast_shapes(np.shape(x), np.shape(y), self.z0.shape, np.shape(psi), np.shape(psid))
+        shape = batch + (_NDOF,)
         eta = np.zeros(shape)
         eta_dot = np.zeros(shape)
         eta_ddot = np.zeros(shape)
@@ -403,6 +443,9 @@ class Waypoints:
         Boundary condition passed to ``scipy.interpolate.CubicSpline``
         ("clamped", "natural", "not-a-knot", or ``((order, value), (order,
         value))`` with values of shape ``(..., 6)``). Default "clamped".
+
+    A merged batch (scenario.batch) of waypoint sets that differ in their times holds them
+    as (B, N); each run then follows its own spline and holds its own end points.
     """
 
     def __init__(
@@ -439,21 +482,35 @@ class Waypoints:
         self.times = times_a
         self.points = points_a
         self.bc_type = bc_type
-        self._s0 = spline
-        self._s1 = spline.derivative(1)
-        self._s2 = spline.derivative(2)
+        # batch-first copies, so that a merged batch (scenario.batch) stacks them along axis 0:
+        # the spline's pieces (..., N-1, 4, 6) (highest degree first) and the held end points (..., 6)
+        coef = np.ascontiguousarray(np.moveaxis(spline.c, (0, 1), (-2, -3)))
+        coef.setflags(write=False)
+        self._coef = coef
+        self._first, self._last = points_a[0], points_a[-1]
+
+    @staticmethod
+    def _pieces(c: np.ndarray, s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """S, S', S'' from the coefficients c (..., 4, 6) of the current piece at s = t − t_i."""
+        return _cubic_terms(c[..., 0, :], c[..., 1, :], c[..., 2, :], c[..., 3, :], s)
 
     def __call__(self, t: float) -> RefSample:
         t = float(t)
-        if t < self.times[0] or t > self.times[-1]:
-            p = self.points[0] if t < self.times[0] else self.points[-1]
-            zero = np.zeros(p.shape)
-            return RefSample(p.copy(), zero, zero.copy())
-        return RefSample(
-            np.asarray(self._s0(t), dtype=float),
-            np.asarray(self._s1(t), dtype=float),
-            np.asarray(self._s2(t), dtype=float),
-        )
+        ts = self.times
+        if ts.ndim == 1:  # one set of times (a single run, or a batch of waypoint sets)
+            if t < ts[0] or t > ts[-1]:
+                p = self._first if t < ts[0] else self._last
+                zero = np.zeros(p.shape)
+                return RefSample(p.copy(), zero, zero.copy())
+            i = min(int(np.searchsorted(ts, t, side="right")) - 1, ts.size - 2)
+            return RefSample(*self._pieces(self._coef[..., i, :, :], t - ts[i]))
+        # per-run times of a merged batch: times (B, N), pieces (B, N-1, 4, 6)
+        i = _piece(ts, t)
+        eta, eta_dot, eta_ddot = self._pieces(_take(self._coef, i, -3), (t - _take(ts, i, -1))[..., None])
+        before, after = t < ts[..., :1], t > ts[..., -1:]
+        hold = before | after
+        eta = np.where(before, self._first, np.where(after, self._last, eta))
+        return RefSample(eta, np.where(hold, 0.0, eta_dot), np.where(hold, 0.0, eta_ddot))
 
 
 # --------------------------------------------------------------------------
@@ -518,9 +575,11 @@ class _CubicEval:
     extended) and, in that interval, the same floating-point operations in the same order
     as scipy's ``evaluate_poly1`` (``res = res + c[k] * s**(k-nu) * prefactor``, powers of
     s built by repeated products). It only avoids the per-call array overhead.
-    """
 
-    __slots__ = ("spline", "x", "c", "last")
+    The same numbers for an array of points (one per run) come from `at`, which reads the
+    breakpoints ``knots`` (..., m+1) and pieces ``coef`` (..., m, 4); leading dims are those
+    of a merged batch (scenario.batch), where every run has its own spline.
+    """
 
     def __init__(self, spline: CubicSpline) -> None:
         if spline.c.ndim != 2 or spline.c.shape[0] != 4:
@@ -529,8 +588,12 @@ class _CubicEval:
         self.x = [float(v) for v in spline.x]
         self.c = [tuple(float(v) for v in spline.c[:, i]) for i in range(spline.c.shape[1])]
         self.last = len(self.x) - 2
+        self.knots = np.array(spline.x, dtype=float)
+        self.coef = np.ascontiguousarray(spline.c.T, dtype=float)  # (m, 4), highest degree first
 
     def __call__(self, xv: float) -> tuple[float, float, float]:
+        if not isinstance(xv, float) or self.coef.ndim > 2:  # arrays, or a merged batch of splines
+            return self.at(xv)
         if xv != xv:  # NaN: scipy's own handling
             return tuple(float(self.spline(xv, nu)) for nu in range(3))  # type: ignore[return-value]
         i = bisect.bisect_right(self.x, xv) - 1
@@ -540,11 +603,13 @@ class _CubicEval:
             i = self.last
         s = xv - self.x[i]
         c3, c2, c1, c0 = self.c[i]  # highest degree first, as in PPoly.c
-        ss = s * s
-        f0 = (((0.0 + c0) + c1 * s) + c2 * ss) + c3 * (ss * s)
-        f1 = ((0.0 + c1) + (c2 * s) * 2.0) + (c3 * ss) * 3.0
-        f2 = (0.0 + c2 * 2.0) + (c3 * s) * 6.0
-        return f0, f1, f2
+        return _cubic_terms(c3, c2, c1, c0, s)
+
+    def at(self, xv) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Value, first and second derivative at xv (...) (broadcast with the batch dims of the spline)."""
+        i = _piece(self.knots, xv)
+        c = _take(self.coef, i, -2)
+        return _cubic_terms(c[..., 0], c[..., 1], c[..., 2], c[..., 3], xv - _take(self.knots, i, -1))
 
 
 class HydrothermalSurvey:
@@ -635,7 +700,12 @@ class HydrothermalSurvey:
         t_final - T_1 (s).
     laps : float
         Number of laps flown by ``t_final``.
+
+    A merged batch (scenario.batch) of surveys that differ in their parameters holds them
+    as (B,) arrays (points (B, N, 5)); its outputs are then (B, 6), each run's own survey.
     """
+
+    batch_rank = 0
 
     def __init__(
         self,
@@ -694,6 +764,39 @@ class HydrothermalSurvey:
         self._t_start = float(self._sx.x[0])
         self._eval = tuple(_CubicEval(sp) for sp in (self._sx, self._sy, self._sz, self._spsi))
 
+    def _per_run(self, t: float) -> RefSample:
+        """The samples of the B surveys of a merged batch, (B, 6): every phase evaluated, then chosen per run.
+
+        The same operations as the single-survey branches of `__call__`, on arrays.
+        """
+        ex, ey, ez, epsi = self._eval
+        x, xd, xdd = ex.at(t)
+        fy, fy1, fy2 = ey.at(x)
+        fz, fz1, fz2 = ez.at(x)
+        p, pd, pdd = epsi.at(t)
+        r, w, climb = self.radius, self.encircle_rate, self.climb_rate
+        tau = t - self.t_encircle
+        s, c = np.sin(w * tau), np.cos(w * tau)
+        end = self._end
+        batch = np.broadcast_shapes(np.shape(x), np.shape(fy), np.shape(fz), np.shape(p), np.shape(s), np.shape(r),
+                                    np.shape(climb), end.shape[:-1], self._start.shape[:-1])
+
+        def six(x_, y_, z_, psi_):
+            out = np.zeros(batch + (_NDOF,))
+            out[..., 0], out[..., 1], out[..., 2], out[..., 5] = x_, y_, z_, psi_
+            return out
+
+        xd2 = xd**2
+        approach = (six(x, fy, fz, p), six(xd, fy1 * xd, fz1 * xd, pd),
+                    six(xdd, fy2 * xd2 + fy1 * xdd, fz2 * xd2 + fz1 * xdd, pdd))
+        encircle = (six(end[..., 0] + r * s, end[..., 1] + r * (1.0 - c), end[..., 2] + climb * tau, end[..., 5] + w * tau),
+                    six(r * w * c, r * w * s, climb, w),
+                    six(-r * w**2 * s, r * w**2 * c, 0.0, 0.0))
+        start = (self._start, 0.0, 0.0)
+        before = (t < np.asarray(self._t_start))[..., None]
+        on_approach = (t < np.asarray(self.t_encircle))[..., None]
+        return RefSample(*(np.where(before, h, np.where(on_approach, a, e)) for h, a, e in zip(start, approach, encircle)))
+
     def _min_x_rate(self) -> float:
         """Exact minimum of x_d'(t) on [T_1, T_N] (a quadratic on each piece)."""
         c = self._sx.derivative(1).c  # q(s) = a s^2 + b s + c0 on [0, h_k]
@@ -710,6 +813,9 @@ class HydrothermalSurvey:
         t = float(t)
         if not np.isfinite(t):
             raise ValueError(f"t: must be finite, got {t!r}")
+        if not (self.points.ndim == 2 and type(self.radius) is float and type(self.encircle_rate) is float
+                and type(self.climb_rate) is float):
+            return self._per_run(t)
         if t < self._t_start:
             return RefSample(self._start.copy(), np.zeros(_NDOF), np.zeros(_NDOF))
         if t < self.t_encircle:
@@ -811,10 +917,7 @@ class ReferenceModel:
         if hold not in ("foh", "zoh"):
             raise ValueError(f"hold: must be 'foh' or 'zoh', got {hold!r}")
         self.hold = hold
-        # broadcast(omega_n, zeta, (6,)): (..., 6)
-        self._gain_shape = _broadcast_shape(
-            "omega_n/zeta", self.omega_n, self.zeta, np.empty(_NDOF)
-        )
+        _broadcast_shape("omega_n/zeta", self.omega_n, self.zeta, np.empty(_NDOF))
         self._h_cached: float | None = None
         self._E: np.ndarray | None = None
         self.reset(t0, eta0, eta_dot0)
@@ -857,6 +960,11 @@ class ReferenceModel:
     def t(self) -> float:
         """Time of the current state (s)."""
         return self._t
+
+    @property
+    def _gain_shape(self) -> tuple[int, ...]:
+        """broadcast(omega_n, zeta, (6,)): (..., 6) (from the gains as they are: a merged batch stacks them)."""
+        return _broadcast_shape("omega_n/zeta", self.omega_n, self.zeta, np.empty(_NDOF))
 
     def _accel(self, u: np.ndarray, x: np.ndarray, v: np.ndarray) -> np.ndarray:
         wn, z = self.omega_n, self.zeta

@@ -274,6 +274,9 @@ class Sensor:
     read-only arrays of shape (..., 3).
     """
 
+    #: the sample rate fixes each run's noise-stream position: one rate per batch (scenario.batch)
+    batch_fixed = ("rate",)
+
     def __init__(
         self,
         kind: Literal["position", "attitude", "dvl", "gyro"],

@@ -69,7 +69,8 @@ MALFORMED = [
     ("- just\n- a list\n", "", 1, "mapping"),
     (BASE + "metrics:\n  t_start: 5.0\n", "metrics.t_start", 16, "before the end of the run"),
     (BASE + "reference_prefilter: 1\n", "reference_prefilter", 15, "unknown key"),
-    (_replace("  eta: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n", "  eta: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n  prefilter:\n    omega_n: -3\n    zeta: 0.8\n"), "reference.prefilter.omega_n", 12, "greater than 0"),
+    (_replace("  eta: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n", "  eta: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n  prefilter:\n    omega_n: -3\n    zeta: 0.8\n"), "reference.prefilter.omega_n", 12, "must be positive"),
+    (_replace("  eta: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n", "  eta: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n  prefilter:\n    omega_n: [3, 3, 0, 3, 3, 3]\n    zeta: 0.8\n"), "reference.prefilter.omega_n", 12, "must be positive, got [0"),
 ]
 
 

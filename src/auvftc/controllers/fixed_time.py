@@ -234,6 +234,10 @@ class FixedTimeFTSMC:
         Thruster weights of the allocation (None: Moore–Penrose, = I for B = I).
     """
 
+    #: merged-batch scalars (scenario.batch) that act on one number per run (‖s‖, ‖ξ‖, ‖Δτ‖, â) are
+    #: (B,) arrays; the ADS exponents, used on ξ (B, n) too, are also kept as (B, 1) columns
+    batch_ranks = {name: 0 for name in ("lambda_1", "lambda_2", "varpi", "mu_1", "mu_2", "k_A", "a_hat_0", "epsilon_2")}
+
     def __init__(
         self,
         vehicle: VehicleModel,
@@ -295,6 +299,7 @@ class FixedTimeFTSMC:
         if not self.lambda_2 < 1.0:
             raise ValueError(f"controller.lambda_2: must lie in (0, 1), got {lambda_2!r}")
         self.reaching = BiPowerFixedTime(self.k_3, self.k_4, self.lambda_1, self.lambda_2)
+        self._ads_exponents = (np.array([self.lambda_1]), np.array([self.lambda_2]))  # against ξ (..., n)
         self.varpi = _scalar(varpi, "controller.varpi")
         self.mu_1 = _scalar(mu_1, "controller.mu_1")
         self.mu_2 = _scalar(mu_2, "controller.mu_2")
@@ -368,7 +373,8 @@ class FixedTimeFTSMC:
             if self.ads_radial_clamp:
                 gamma = np.minimum(gamma, 1.0)
             h_step = gamma[..., None] * xi
-        drift = -self.k_1 * sig(xi, self.lambda_1) - self.k_2 * sig(xi, self.lambda_2) + delta_tau
+        lam1, lam2 = self._ads_exponents
+        drift = -self.k_1 * sig(xi, lam1) - self.k_2 * sig(xi, lam2) + delta_tau
         return xi + self.dt * drift - h_step
 
     @property

@@ -163,6 +163,10 @@ class AdaptiveNTSMC:
         Thruster weights of the allocation (None: Moore–Penrose B⁺, the paper's).
     """
 
+    #: merged-batch scalars (scenario.batch) broadcast against per-run DOF vectors (B, n), except
+    #: those acting on the bounds ρ̂ (B, 5, n)
+    batch_ranks = {"rho_init": 2, "leakage": 2}
+
     def __init__(
         self,
         vehicle: VehicleModel,
@@ -296,10 +300,10 @@ class AdaptiveNTSMC:
         tau = inverse_dynamics(v, feedback.eta, feedback.eta_dot, a, model=model)
         # eq. (18), forward Euler: ρ̂̇ᵢ = qᵢ βγ|z₂|^{γ−1} |s| Yᵢ (+ optional dead zone / leakage)
         w = G * np.abs(s)
-        if self.dead_zone > 0.0:
+        if np.any(self.dead_zone > 0.0):
             w = np.where(np.abs(s) > self.dead_zone, w, 0.0)
         rate = self.q * Y[..., :, None] * w[..., None, :]
-        if self.leakage > 0.0:
+        if np.any(self.leakage > 0.0):
             rate = rate - self.leakage * (rho - self._rho0)
         self.rho_hat = rho + self.dt * rate
         self._diag = {"s": s, "z1": z1, "z2": z2, "rho_hat": rho, "tau_desired": tau}

@@ -175,6 +175,8 @@ class _RNNSMC:
     """Shared machinery of the two controllers (see the module docstring)."""
 
     _law = None  # "000" | "001"
+    #: the learning rates of a merged batch (scenario.batch) are (B,) arrays, one scalar rate per run
+    batch_ranks = {"rates": 0}
 
     def _setup(self, vehicle, dt, Lambda, reaching, rates, n_hidden, weight_seed, nn_input, angle_input,
                omega_n, zeta, reference_model, saturation_aware, freeze_under_saturation, h_leakage, h_bound,

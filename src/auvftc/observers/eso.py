@@ -242,6 +242,9 @@ class AdaptiveMIMOESO:
     """
 
     disturbance_kind = "lumped_acceleration"
+    #: merged-batch scalars (scenario.batch) are (B,) arrays, like the gains' batch dims (one γ2, c1,
+    #: δ, σ, d0 per run, acting on ‖Ỹ‖ and ρ̂2 of shape (B,))
+    batch_rank = 0
 
     def __init__(
         self,
@@ -275,7 +278,6 @@ class AdaptiveMIMOESO:
         self.boundary_layer = float(boundary_layer)
         self.rho2_leakage = _scalar(rho2_leakage, "rho2_leakage", positive=False)
         self.rho2_dead_zone = _scalar(rho2_dead_zone, "rho2_dead_zone", positive=False)
-        self._dead_zone = self.rho2_dead_zone if np.any(self.rho2_dead_zone > 0) else None
         if injection_scheme not in ("explicit", "implicit"):
             raise ValueError(f"injection_scheme: must be 'explicit' or 'implicit', got {injection_scheme!r}")
         self.injection_scheme = injection_scheme
@@ -371,7 +373,8 @@ class AdaptiveMIMOESO:
                         e_inj, delta, n_inj = e, self.boundary_layer, nrm
                     scale = _injection_scale(n_inj, rho2, self.c1, h1_dot, delta)  # ϖ = P⁻¹CᵀỸ·scale (13)
                     dX -= self._qp * (scale[..., None] * e_inj)[..., None, :]  # −Qϖ
-                    drho = self.gamma2 * (nrm if self._dead_zone is None else np.where(nrm > self._dead_zone, nrm, 0.0))
+                    dz = self.rho2_dead_zone
+                    drho = self.gamma2 * (np.where(nrm > dz, nrm, 0.0) if np.any(dz > 0) else nrm)
                     rho2 = np.maximum(rho2 + hs * (drho - self.rho2_leakage * rho2), 0.0)
                 X += hs * dX
             self._X = X

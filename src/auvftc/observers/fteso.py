@@ -33,7 +33,7 @@ def sig(x: np.ndarray, beta, delta: float = 0.0) -> np.ndarray:
     """
     x = np.asarray(x, dtype=float)
     out = np.sign(x) * np.abs(x) ** beta
-    if delta > 0.0:
+    if np.any(delta > 0.0):
         out = np.where(np.abs(x) < delta, delta ** (np.asarray(beta, dtype=float) - 1.0) * x, out)
     return out
 
@@ -176,6 +176,10 @@ class AdaptiveFiniteTimeESO:
     """
 
     disturbance_kind = "lumped_acceleration"
+    #: merged-batch scalars (scenario.batch) are (B,) arrays, like the gains' batch dims above
+    #: (one C1…C4, β1, k, ε0, R0, R_max per run); the boundary layer acts on e1 (B, n)
+    batch_rank = 0
+    batch_ranks = {"sig_delta": 1}
 
     def __init__(
         self,

@@ -273,6 +273,8 @@ class SlidingModeObserver(_PositionObserverBase):
     """
 
     disturbance_kind = None
+    #: ‖P‖ of a merged batch (scenario.batch) is one number per run, (B,)
+    batch_ranks = {"P_norm": 0}
 
     def __init__(
         self,
@@ -466,15 +468,17 @@ class AdaptiveSlidingModeObserver(_PositionObserverBase):
         self._diag = {"varpi_hat": self._varpi, "v1": np.zeros_like(self._varpi), "v2": np.zeros_like(self._varpi)}
 
     def _sgn(self, x):
-        if self.delta == 0.0:
-            return np.sign(x)
-        return x / (np.abs(x) + self.delta)
+        d = self.delta
+        if type(d) is float:
+            return np.sign(x) if d == 0.0 else x / (np.abs(x) + d)
+        # per-run δ of a merged batch (scenario.batch), (B, 1): the runs with δ = 0 keep sgn
+        return np.where(d > 0.0, x / (np.abs(x) + d), np.sign(x))
 
     def _rates(self, d1, model, h):
         v1 = _mv(self._K1, sig(d1, self.vartheta))  # (10)
         v2 = self.rho2 * sig(d1, self._a2) + (self.alpha_varpi + self._varpi) * self._sgn(d1)
         absd = np.abs(d1)
-        if self.adaptation_deadzone > 0:
+        if np.any(self.adaptation_deadzone > 0):
             absd = np.where(absd > self.adaptation_deadzone, absd, 0.0)
         self._varpi = self._varpi + h * self.kappa_alpha * absd  # ϖ̂̇ = κ_α |Δ₁|
         # (9) in original coordinates: d/dt η̂ = η̂̇ − L₁Δ₁ − v₁,

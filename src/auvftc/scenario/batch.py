@@ -13,9 +13,18 @@ attributes carry a leading batch axis:
   vectors such as thruster commands ``(B, m)``; 0 where it acts on one number per
   run, e.g. a current's speed or a fault onset compared with the time);
 * a float array of shape ``s`` that differs becomes ``(B,) + s``;
-* anything else (strings, integers, index lists, flags, types) must be equal in
+* anything else (strings, integers, index lists, flags, types), and the floats a
+  class lists in ``batch_fixed`` (e.g. a sensor's sample rate), must be equal in
   every run, or the scenarios do not share a structure and `NotBatchable` names
   the attribute.
+
+A sub-object whose class declares no ``batch_rank`` gets the rank its holder gives
+that attribute (the holder's ``batch_ranks[name]``, else its ``batch_rank``), e.g.
+the reaching law inside a controller: a class that sets ``batch_rank`` should mean
+it for the parts it owns too. After merging, only what the simulation calls is
+meaningful: derived objects a component keeps for other uses (e.g. a reference's
+spline objects) may describe run 0 only. Diverged runs are frozen but their
+controller keeps stepping; their logs are meaningful up to ``valid`` only.
 
 Equal attributes are kept as they are, so a batch of identical runs is simulated
 with the components of the first. Every run keeps its own plant (uncertainty), its
@@ -126,6 +135,9 @@ def stack(objs: list, *, rank: int = 1, where: str = "component", memo: dict | N
             raise NotBatchable(f"{where}: {type(first).__name__} objects differ between runs and cannot be merged")
         r = getattr(type(first), "batch_rank", rank)
         ranks = getattr(type(first), "batch_ranks", {})
+        for name in getattr(type(first), "batch_fixed", ()):
+            if not all(same(s.get(name), states[0].get(name)) for s in states[1:]):
+                raise NotBatchable(f"{where}.{name}: differs between runs; {type(first).__name__} needs one {name} for the whole batch")
         out = copy.copy(first)
         memo[key] = out
         for name in states[0]:

@@ -37,16 +37,18 @@ class ReferenceSpec(ComponentSpec):
 class PrefilterSpec(_Strict):
     """Second-order reference model η̈_R = ω_n²(η_d − η_R) − 2ζω_n η̇_R (seed 001 eq. 21)."""
 
-    omega_n: float | list[float] = Field(gt=0)
-    zeta: float | list[float] = Field(ge=0)
+    omega_n: float | list[float]
+    zeta: float | list[float]
 
-    @field_validator("omega_n", "zeta", mode="before")
+    @field_validator("omega_n", "zeta")
     @classmethod
-    def _positive_lists(cls, v, info):
-        if isinstance(v, list):
-            bad = [x for x in v if not isinstance(x, (int, float)) or x < 0 or (info.field_name == "omega_n" and x <= 0)]
-            if bad:
-                raise ValueError(f"must be {'positive' if info.field_name == 'omega_n' else 'non-negative'}, got {bad}")
+    def _signs(cls, v, info):
+        # a scalar or one value per DOF (Field(gt=...) cannot constrain the list branch of the union)
+        values = v if isinstance(v, list) else [v]
+        bad = [x for x in values if x < 0 or (info.field_name == "omega_n" and x <= 0)]
+        if bad:
+            what = "positive" if info.field_name == "omega_n" else "non-negative"
+            raise ValueError(f"must be {what}, got {bad}" if isinstance(v, list) else f"must be {what}")
         return v
 
 
