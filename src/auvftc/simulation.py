@@ -271,7 +271,7 @@ def run_loop(
     seed: int | np.random.SeedSequence | list = 0,
     limits: DivergenceLimits = DivergenceLimits(),
     progress: Callable[[float], None] | None = None,
-    diagnostics: bool = True,
+    record: str = "all",
 ) -> Result:
     """Simulate the closed loop for a batch of runs (eta0, nu0 of shape (B, 6) or (6,)).
 
@@ -290,8 +290,9 @@ def run_loop(
     `seed` with `numpy.random.SeedSequence`; a list gives one seed per run of the batch, and run i's
     streams then derive from seed i alone (the same as a single run with that seed). The controller only ever receives
     `Feedback` and the reference sample, never the plant, current or faults. With
-    ``diagnostics=False`` the controller's diagnostics are not logged (a campaign that keeps
-    only metrics saves the memory: a (T, B, ...) array per diagnostic).
+    ``record="metrics"`` only what the metrics read is logged (states, references, commands,
+    forces, environment, estimates): no controller diagnostics, measurements or fault flags,
+    which saves a (T, B, ...) array each in a campaign that keeps only metrics.
     """
     single = np.ndim(eta0) == 1
     eta = np.array(np.atleast_2d(eta0), dtype=float)
@@ -322,6 +323,9 @@ def run_loop(
         raise ValueError(f"feedback: {feedback!r} needs sensors")
     if feedback == "observer" and observer is None:
         raise ValueError("feedback: 'observer' needs an observer")
+    if record not in ("all", "metrics"):
+        raise ValueError(f"record: must be 'all' or 'metrics', got {record!r}")
+    full_record = record == "all"
     batch_shape = () if single else (B,)
     if isinstance(seed, (list, tuple)):  # one seed per run: run i's streams come from seed i only
         if single or len(seed) != B:
@@ -336,18 +340,21 @@ def run_loop(
         environment.reset(0.0, rng_env, batch_shape)
     if sensors is not None:
         sensors.reset(0.0, rng_sens, batch_shape)
-        logs["y"] = np.full((T, B, 12), np.nan)
+        if full_record:
+            logs["y"] = np.full((T, B, 12), np.nan)
         if measurement_filter is not None:
             measurement_filter.reset()
-            logs["y_filtered"] = np.full((T, B, 12), np.nan)
-        logs["sensor_faults_active"] = np.zeros((T, B, len(sensors.faults)), dtype=bool)
+            if full_record:
+                logs["y_filtered"] = np.full((T, B, 12), np.nan)
+        if full_record:
+            logs["sensor_faults_active"] = np.zeros((T, B, len(sensors.faults)), dtype=bool)
     if environment is not None:
         logs["v_c"] = np.full((T, B, 3), np.nan)
         logs["tau_d"] = np.full((T, B, 6), np.nan)
     est_logs: dict[str, np.ndarray] = {}
     u_prev = np.zeros(((B,) if not single else ()) + (m,))
     actuators.reset()
-    if actuators.faults:
+    if actuators.faults and full_record:
         logs["thruster_faults_active"] = np.zeros((T, B, len(actuators.faults)), dtype=bool)
     code = np.zeros(B, dtype=np.int64)
     last_valid = np.full(B, T - 1)
@@ -366,11 +373,13 @@ def run_loop(
             return Feedback(view(eta).copy(), view(nu).copy(), view(eta_dot).copy())
         meas = sensors.measure(t, view(eta), view(nu))
         y = meas.y
-        logs["y"][k] = y
-        logs["sensor_faults_active"][k] = meas.faults_active
+        if full_record:
+            logs["y"][k] = y
+            logs["sensor_faults_active"][k] = meas.faults_active
         if measurement_filter is not None:
             y = measurement_filter(y)
-            logs["y_filtered"][k] = y
+            if full_record:
+                logs["y_filtered"][k] = y
         if feedback == "true-state":
             return Feedback(view(eta).copy(), view(nu).copy(), view(eta_dot).copy())
         # channels of inactive DOFs are not measured (NaN): they are zero by construction
@@ -438,9 +447,9 @@ def run_loop(
             logs["u_cmd"][k] = u_cmd
             logs["u_applied"][k] = u_app
             logs["tau"][k] = tau
-            if actuators.faults:
+            if actuators.faults and full_record:
                 logs["thruster_faults_active"][k] = actuators.active(t, B)
-            for name, val in (controller.diagnostics.items() if diagnostics else ()):
+            for name, val in (controller.diagnostics.items() if full_record else ()):
                 buf = diag_logs.get(name)
                 if buf is None:
                     shape = np.shape(val)[0 if single else 1 :]

@@ -114,3 +114,17 @@ def test_time_series_are_stored_per_batch_with_the_run_indices(tmp_path):
         one = build(scenario_from_text(yaml.safe_dump(camp.scenario_data("soft", 4)), "single")).run()
         np.testing.assert_allclose(ds["eta"].sel(run=4).values, one.eta, rtol=1e-10, atol=1e-12)
         np.testing.assert_allclose(ds["u_applied"].sel(run=4).values, one.u_applied, rtol=1e-10, atol=1e-12)
+
+
+def test_metrics_record_keeps_the_metrics_and_drops_the_other_logs():
+    scs = [_scenario(i, **{"controller.kd": 100.0 + 10 * i}) for i in range(3)]
+    full = build_batch(scs).run()
+    lean = build_batch(scs).run(record="metrics")
+    assert {"y", "sensor_faults_active", "thruster_faults_active"} <= set(full.signals)
+    assert not {"y", "y_filtered", "sensor_faults_active", "thruster_faults_active"} & set(lean.signals)
+    assert lean.diagnostics == {} and full.diagnostics
+    for k, v in full.metrics.items():
+        if k != "status":
+            np.testing.assert_array_equal(lean.metrics[k], v, err_msg=k)
+    with pytest.raises(ValueError, match="^record: must be"):
+        build_batch(scs).run(record="some")

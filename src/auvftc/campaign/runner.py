@@ -76,7 +76,7 @@ def run_batch(campaign: Campaign, run_indices: list[int], with_timeseries: bool 
             groups = [([i], build_batch([sc])) for i, sc in zip(run_indices, scenarios)]
         datasets = []
         for indices, batch in groups:
-            res = batch.run(diagnostics=with_timeseries)  # metrics need no controller diagnostics
+            res = batch.run(record="all" if with_timeseries else "metrics")  # rows need only the metrics
             for j, i in enumerate(indices):
                 values, seed = params[i]
                 # no wall times in the rows: the stored content must not depend on the machine's load

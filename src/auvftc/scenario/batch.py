@@ -166,7 +166,7 @@ class BatchBuilt:
     def size(self) -> int:
         return len(self.builts)
 
-    def run(self, progress=None, diagnostics: bool = True) -> Result:
+    def run(self, progress=None, record: str = "all") -> Result:
         first = self.builts[0]
         m = first.scenario.model
         res = run_loop(
@@ -179,7 +179,7 @@ class BatchBuilt:
             nominal=first.nominal,
             seed=[np.random.SeedSequence(s) for s in self.seeds],
             progress=progress,
-            diagnostics=diagnostics,
+            record=record,
             **self.merged,
         )
         if first.observer is not None:
