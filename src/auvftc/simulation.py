@@ -559,7 +559,16 @@ def _divergence_reason(code: int, limits: DivergenceLimits) -> str:
 
 
 def simulate(scenario, *, progress: Callable[[float], None] | None = None) -> Result:
-    """Run a `Scenario` (see `auvftc.scenario`) and compute its metrics."""
+    """Run a `Scenario` (see `auvftc.scenario`) and compute its metrics.
+
+    A list of scenarios that share a structure is simulated as one batch along the leading
+    axis (`auvftc.scenario.batch`): the Result's arrays and metrics then have the batch
+    axis first, and row i equals the single run of scenario i.
+    """
+    if isinstance(scenario, (list, tuple)):
+        from .scenario.batch import build_batch
+
+        return build_batch(list(scenario)).run(progress=progress)
     from .scenario.build import build
 
     return build(scenario).run(progress=progress)

@@ -667,3 +667,15 @@ def test_runs_that_differ_in_a_sensor_rate_are_not_batchable():
     build_batch([_scenario(with_rate(10.0), "a"), _scenario(with_rate(10.0), "b")])  # equal rates merge
     with pytest.raises(NotBatchable, match=r"^sensors\.sensors\[1\]\.rate: differs between runs"):
         build_batch([_scenario(with_rate(10.0), "a"), _scenario(with_rate(20.0), "b")])
+
+
+def test_simulate_takes_a_list_of_scenarios_as_one_batch():
+    from auvftc import simulate
+
+    scs = [_scenario(_one_fault(magnitude=m), f"m{m}") for m in (0.1, 0.5, 0.9)]
+    res = simulate(scs)
+    assert res.status.shape == (3,) and res.eta.shape[0] == 3
+    energy = np.asarray(res.metrics["energy"])
+    assert len(set(energy.tolist())) == 3  # the fault sizes differ, so do the runs
+    for i, sc in enumerate(scs):
+        np.testing.assert_allclose(res.eta[i], simulate(sc).eta, rtol=1e-12, atol=1e-12)
