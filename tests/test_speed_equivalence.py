@@ -207,6 +207,72 @@ def test_median_network_gives_np_sort_median(n):
         np.testing.assert_array_equal(t[med], np.sort(x)[med])
 
 
+def _without_sliding(filt):
+    """filt with the sliding level 1 of its compiled plan off: every block recomputes all of d_1."""
+    ints = filt._compiled[-2].copy()
+    ints[6] = 0
+    filt._compiled = filt._compiled[:-2] + (ints, filt._compiled[-1])
+    return filt
+
+
+def _same_bits(a, b):
+    """Equal bit for bit, NaN anywhere counting as equal to NaN (its sign and payload may differ)."""
+    nan = np.isnan(a)
+    return np.array_equal(nan, np.isnan(b)) and a[~nan].tobytes() == b[~nan].tobytes()
+
+
+def _long_signal(rng, batch, window, windows=6):
+    """_signal over several windows; NaN and inf samples enter and leave the windows of plain and
+    angle channels, one huge sample."""
+    ys = _signal(rng, batch, windows * window)
+    w = window
+    for k, c, v in [(w + 3, 1, np.nan), (2 * w + 7, 2, np.inf), (2 * w + 8, 2, -np.inf), (2 * w + 9, 7, np.inf),
+                    (3 * w, 4, np.nan), (3 * w + 5, 6, np.inf), (4 * w + 1, 8, 1e300)]:  # fmt: skip
+        ys[k][..., c] = v
+    return ys
+
+
+@pytest.mark.parametrize("kw", KERNEL_CASES)
+@pytest.mark.parametrize("batch", [(), (5,)])
+def test_sliding_level1_matches_reference_at_every_sample(kw, batch):
+    """The plain lanes keep level-1 coefficients and sorted |d_1| between calls: over long signals
+    (NaN and inf entering and leaving the window, a reset in the middle) they agree with the
+    pywt reference, and bit for bit with the kernel that recomputes all of d_1."""
+    rng = np.random.default_rng(len(str(kw)) + 3 * len(batch))
+    N = kw.get("window", 64)
+    ys = _long_signal(rng, batch, N)
+    cut = 3 * N + N // 2
+    with np.errstate(invalid="ignore"):
+        ref = reference_denoiser(ys[:cut], **kw) + reference_denoiser(ys[cut:], **kw)
+    filt, full = WaveletDenoiser(**kw), _without_sliding(WaveletDenoiser(**kw))
+    assert filt._compiled[-2][6] > 0  # the plan slides level 1
+    for k, (y, r) in enumerate(zip(ys, ref)):
+        if k == cut:
+            filt.reset()
+            full.reset()
+        out = filt(y)
+        win = np.stack(ys[max(0, k - N + 1) : k + 1])
+        scale = np.max(np.abs(win[np.isfinite(win)]))  # of the window: a huge sample passes by
+        _assert_matches(out, r, CHANNELS, scale, f"sample {k}")
+        assert _same_bits(out, full(y)), f"sample {k}"
+
+
+def test_sliding_state_does_not_depend_on_batch_position():
+    """A run's output is the same bits alone and anywhere in a batch spanning several blocks
+    (runs reversed: every run changes block and lane), over long signals."""
+    runs, N = 2 * 64 + 5, 64
+    rng = np.random.default_rng(11)
+    ys = np.stack(_long_signal(rng, (runs,), N, windows=5))
+    ys[:, 7::9, 5] = (ys[:, 7::9, 5] + 2.9) % (2 * np.pi) - np.pi  # heading offset for some runs
+    together, backwards = WaveletDenoiser(), WaveletDenoiser()
+    out = np.stack([together(y) for y in ys])
+    back = np.stack([backwards(y) for y in ys[:, ::-1]])[:, ::-1]
+    assert _same_bits(out, back)
+    for i in range(0, runs, 11):
+        alone = WaveletDenoiser()
+        assert _same_bits(out[:, i], np.stack([alone(y) for y in ys[:, i]])), f"run {i}"
+
+
 def test_hydrothermal_survey_matches_spline_calls():
     ref = HydrothermalSurvey()
     T = ref.points[:, 0]

@@ -90,6 +90,16 @@ def _median_time(a: np.ndarray) -> np.ndarray:
 # F (filter value, row) terms summed in pywt's order, each reconstructed sample a sum over F/2
 # coefficients of a and of d (pywt's valid upsampling convolution). The NumPy/pywt path of
 # WaveletDenoiser is the reference; tests/test_speed_equivalence.py checks the two agree.
+#
+# Lanes without angle slide level 1 across calls (bit for bit the same sums): an interior
+# coefficient of a_1 / d_1 (all F taps inside the window) is the streaming filter
+# sum_j filt[j] x[tau - j] at a fixed sample tau, so it is computed once, when x[tau] arrives,
+# and kept in a ring; per call only the coefficients near the window's ends are computed. The
+# median of |d_1| merges those few with a per-lane sorted list of the interior |d_1| (one per
+# parity of t: the window two samples later holds the same interior coefficients but the
+# oldest, plus one). Angle lanes are unwrapped from the window's first sample, so their
+# window values change with every shift: they recompute everything (from a ring of wrapped
+# differences) and take the median with a comparator network.
 
 # Extension modes the kernel implements: each reads samples inside the signal ("zero" reads
 # none), so every coefficient is a fixed list of (tap, sample) terms.
@@ -97,6 +107,7 @@ _KERNEL_MODES = ("symmetric", "reflect", "periodic", "constant", "zero")
 _LANES = 64  # (channel, run) lanes per block in the kernel (its loops over a block vectorise)
 _TWO_PI = 2.0 * np.pi
 _FOUR_PI = 4.0 * np.pi
+_KEY_MAX = np.int64(np.iinfo(np.int64).max)  # above every |value| key; also the sign-bit mask
 
 
 def _extension_index(e: int, n: int, mode: str) -> int:
@@ -134,12 +145,11 @@ def _dwt_terms(n: int, F: int, mode: str, k: int) -> list[tuple[int, int]]:
     return outside(right) + [(j, i - j) for j in inside] + outside(left)
 
 
-def _median_network(n: int) -> np.ndarray:
-    """Comparators (i, j), i < j, that bring the median of n values to positions n//2 (and n//2 - 1).
+def _sorting_network(n: int) -> np.ndarray:
+    """Comparators (i, j), i < j, that sort n values ascending (min to i, max to j).
 
     Batcher's odd-even merge sort (Knuth, TAOCP vol. 3, §5.3.4) on the next power of two,
-    without the comparators that touch the padding (padding with +inf leaves them idle) and
-    without those the median positions do not depend on.
+    without the comparators that touch the padding (padding with +inf leaves them idle).
     """
     P = 1
     while P < n:
@@ -155,9 +165,15 @@ def _median_network(n: int) -> np.ndarray:
                         pairs.append((i + j, i + j + k))
             k //= 2
         p *= 2
+    return np.array(pairs, dtype=np.int64).reshape(-1, 2)
+
+
+def _median_network(n: int) -> np.ndarray:
+    """Comparators (i, j), i < j, that bring the median of n values to positions n//2 (and n//2 - 1):
+    :func:`_sorting_network` without the comparators the median positions do not depend on."""
     live = {n // 2, n // 2 - 1} if n % 2 == 0 else {n // 2}
     kept = []
-    for a, b in reversed(pairs):
+    for a, b in reversed(_sorting_network(n).tolist()):
         if a in live or b in live:
             kept.append((a, b))
             live.update((a, b))
@@ -172,6 +188,19 @@ def _compiled_plan(
     Row layout: V holds the window (rows 0..N-1), a zero row (N), a_1..a_L, the reconstructed
     a_{L-1}..a_1 and the output row; D holds d_1..d_L. Only the coefficients the output depends
     on are computed (rec, see WaveletDenoiser._read_plan), plus all of d_1 for the median.
+
+    Sliding level 1 (lanes without angle): the interior coefficients k0..k1 of a_1 and d_1 (all
+    F taps inside the window, summed in ascending tap order) are the outputs of the streaming
+    filters c(tau) = sum_j filt[j] x[tau - j] at tau = window start + 2k + 1, i.e. of age
+    N - 2 - 2k at the newest sample; those lanes keep them in rings and compute only the other
+    rows (sdec, a subset of dec), reading the window rows win_rows. With fewer than 2 interior
+    coefficients there is no sliding (M = 0).
+
+    Returns ((dec_lo, dec_hi), rec_phase, dec, sdec, slide, rec_rows, thr_rows, net, ints,
+    root): dec = (rows, sources, lo taps, hi taps) of the full decomposition; slide = (a_1
+    rows from the ring as (row, age), d_1 rows from the ring that the output reads, the other
+    d_1 rows, win_rows, sorting networks of the interior and the other |d_1|); ints = [V rows,
+    D rows, n_1, first d_1 row, output row, soft, M, k0, k1, ring length R].
     """
     if mode not in _KERNEL_MODES or rec is None:
         return None
@@ -203,13 +232,21 @@ def _compiled_plan(
             terms[lev, k] = _dwt_terms(n[lev - 1], F, mode, k)
             if lev > 1:
                 need_a[lev - 1].update(s for _, s in terms[lev, k])
+    # level-1 coefficients taken from the streaming filters: 2k + 1 - (F - 1) >= 0, 2k + 1 <= N - 1
+    # (their terms are then the F taps in ascending order, checked)
+    k0, k1 = (F - 1) // 2, (N - 2) // 2
+    inner = {k for k in range(k0, k1 + 1) if terms[1, k] == [(j, 2 * k + 1 - j) for j in range(F)]}
+    if len(inner) < 2 or len(inner) != k1 - k0 + 1:
+        inner = set()
     lo, hi = np.array(w.dec_lo), np.array(w.dec_hi)
-    dec_rows, dec_src, dec_clo, dec_chi = [], [], [], []
+    dec_rows, dec_src, dec_clo, dec_chi, plain_rows = [], [], [], [], []
     for lev in range(1, L + 1):
         base = 0 if lev == 1 else va[lev - 1]
         for k in sorted(need_a[lev] | need_d[lev]):
             taps = [j for j, _ in terms[lev, k]]
             pad = F - len(taps)  # "zero" mode: the outside taps add exact zeros
+            if not (lev == 1 and k in inner):
+                plain_rows.append(len(dec_rows))  # computed per call on the sliding lanes too
             dec_rows.append((va[lev] + k if k in need_a[lev] else -1, vd[lev] + k if k in need_d[lev] else -1))
             dec_src.append([base + s for _, s in terms[lev, k]] + [zero_row] * pad)
             dec_clo.append(list(lo[taps]) + [0.0] * pad)
@@ -226,20 +263,25 @@ def _compiled_plan(
     thr_rows = [vd[lev] + k for lev in range(1, L + 1) for k in sorted(span(lev))]
     rl, rh = w.rec_lo, w.rec_hi
     rec_phase = (tuple(rl[0::2]), tuple(rl[1::2]), tuple(rh[0::2]), tuple(rh[1::2]))
-    i64 = lambda a: np.array(a, dtype=np.int64)  # noqa: E731
-    return (
-        tuple(w.dec_lo),
-        rec_phase,
-        i64(dec_rows),
-        i64(dec_src),
-        np.array(dec_clo),
-        np.array(dec_chi),
-        i64(rec_rows),
-        i64(thr_rows),
-        _median_network(n[1]),
-        i64([nv, nd, n[1], vd[1], final, soft]),
-        float(root),
+    i64 = lambda a, *shape: np.array(a, dtype=np.int64).reshape(-1, *shape)  # noqa: E731
+    dec = (i64(dec_rows, 2), i64(dec_src, F), np.array(dec_clo).reshape(-1, F), np.array(dec_chi).reshape(-1, F))
+    sel = np.array(plain_rows, dtype=np.int64)
+    sdec = tuple(a[sel] for a in dec)
+    # what the sliding lanes read of the window: the samples of the level-1 rows they compute
+    win_rows = sorted({s for i in plain_rows for s in dec_src[i] if s < N})
+    slide = (
+        i64([(va[1] + k, N - 2 - 2 * k) for k in sorted(need_a[1] & inner)], 2),  # a_1 rows: (row, age)
+        i64([(vd[1] + k, N - 2 - 2 * k) for k in sorted(span(1) & inner)], 2),  # d_1 rows the output reads
+        i64([vd[1] + k for k in range(n[1]) if k not in inner]),  # d_1 rows computed per call
+        i64(win_rows),
+        _sorting_network(len(inner)),  # of the interior keys (the first two windows)
+        _sorting_network(n[1] - len(inner)),  # of the other d_1 keys
     )
+    ints = [nv, nd, n[1], vd[1], final, soft, len(inner), k0, k1, N + 1]
+    return (
+        (tuple(w.dec_lo), tuple(w.dec_hi)), rec_phase, dec, sdec, slide,
+        i64(rec_rows, 4), i64(thr_rows), _median_network(n[1]), i64(ints), float(root),
+    )  # fmt: skip
 
 
 @nb.njit(cache=True, inline="always")
@@ -257,42 +299,53 @@ def _wrap_scalar(a):
 
 
 @nb.njit(cache=True)
-def _load_window(tile, pos, m, ang, V, cum):
-    # V[i] = the window of the block's lanes (tile (2N, W)), oldest first; angle lanes (ang,
-    # per lane of the block) unwrapped along time as _unwrap_last does: u[0] = x[0],
-    # u[i] = (w[1] + ... + w[i]) + x[0], w[i] = wrap_angle(x[i] - x[i-1])
-    N = tile.shape[0] // 2
-    nang = 0
+def _wrapped_diff(tile, row, m, dw):
+    # dw[bb] = wrap_angle(x[row] - x[row - 1]) for the block's lanes (tile (2N, W)): a remainder
+    # without fmod for differences in (-3 pi, 3 pi), the general one for the others
+    slow = 0
     for bb in range(m):
-        nang += ang[bb]
-    if nang == 0:
-        for i in range(N):
-            for bb in range(m):
-                V[i, bb] = tile[pos + i, bb]
-        return
+        v = (tile[row, bb] - tile[row - 1, bb]) + np.pi
+        # v mod 2 pi for v in (-2 pi, 4 pi): exact for v >= 0, v + 2 pi below (as fmod + shift)
+        r = v - _TWO_PI if v >= _TWO_PI else (v if v >= 0.0 else v + _TWO_PI)
+        w = r - np.pi
+        dw[bb] = w - _TWO_PI if w >= np.pi else w
+        slow += (v <= -_TWO_PI) | (v >= _FOUR_PI) | (v != v)
+    if slow:  # an angle difference outside (-3 pi, 3 pi), inf or NaN
+        for bb in range(m):
+            d = tile[row, bb] - tile[row - 1, bb]
+            v = d + np.pi
+            if (v <= -_TWO_PI) | (v >= _FOUR_PI) | (v != v):
+                dw[bb] = _wrap_scalar(d)
+
+
+@nb.njit(cache=True)
+def _unwrap_window(tile, dw, pos, m, V, cum):
+    # V[i] = the window tile[pos + i] (tile (2N, W)) of the block's lanes, oldest first,
+    # unwrapped along time as _unwrap_last does, from the wrapped differences dw[pos + i]
+    # (rows as tile): u[0] = x[0], u[i] = (w[1] + ... + w[i]) + x[0]
+    N = tile.shape[0] // 2
     for bb in range(m):
         V[0, bb] = tile[pos, bb]
         cum[bb] = 0.0  # 0 + w[1] = w[1]: w is never -0.0
-    slow = 0
     for i in range(1, N):
         for bb in range(m):
-            x = tile[pos + i, bb]
-            v = (x - tile[pos + i - 1, bb]) + np.pi
-            # v mod 2 pi for v in (-2 pi, 4 pi): exact for v >= 0, v + 2 pi below (as fmod + shift)
-            r = v - _TWO_PI if v >= _TWO_PI else (v if v >= 0.0 else v + _TWO_PI)
-            w = r - np.pi
-            w = w - _TWO_PI if w >= np.pi else w
-            cum[bb] += w
-            a = ang[bb]
-            V[i, bb] = cum[bb] + V[0, bb] if a else x
-            slow += a & ((v <= -_TWO_PI) | (v >= _FOUR_PI) | (v != v))
-    if slow:  # an angle difference outside (-3 pi, 3 pi), inf or NaN: the general remainder
+            cum[bb] += dw[pos + i, bb]
+            V[i, bb] = cum[bb] + V[0, bb]
+
+
+@nb.njit(cache=True)
+def _load_window(tile, pos, m, ang, V, cum):
+    # V[i] = the window tile[pos + i] (tile (2N, W)), oldest first, the angle lanes (ang)
+    # unwrapped: _unwrap_window on the differences _wrapped_diff (which the kernel keeps in a
+    # ring for its blocks of angles, one row per sample)
+    N = tile.shape[0] // 2
+    dw = np.empty_like(tile)
+    for i in range(1, N):
+        _wrapped_diff(tile, pos + i, m, dw[pos + i])
+    _unwrap_window(tile, dw, pos, m, V, cum)
+    for i in range(N):
         for bb in range(m):
-            if ang[bb]:
-                c = 0.0
-                for i in range(1, N):
-                    c += _wrap_scalar(tile[pos + i, bb] - tile[pos + i - 1, bb])
-                    V[i, bb] = c + V[0, bb]
+            V[i, bb] = V[i, bb] if ang[bb] else tile[pos + i, bb]
 
 
 @nb.njit(cache=True)
@@ -388,69 +441,207 @@ def _reconstruct(V, D, m, rec_phase, rec_rows):
 
 
 @nb.njit(cache=True)
-def _wavelet_kernel(
-    y, cols, ang, buf, nancnt, state,
-    dec_lo, rec_phase, dec_rows, dec_src, dec_clo, dec_chi, rec_rows, thr_rows, net, dims, root,
-):  # fmt: skip
-    """One WaveletDenoiser step ([002] §12 reconstruction, steps 1-4) for runs y (B, n):
-    push the sample, return the output (B, n).
+def _slide_push(tile, at, m, dec_lo, dec_hi, ring_lo, ring_hi, rt):
+    # the streaming filters at the newest sample x[t] (tile rows at, at + N): ring[rt] =
+    # sum_j filt[j] x[t - j], ascending j (the terms of an interior coefficient in pywt's order)
+    N = tile.shape[0] // 2
+    F = len(dec_lo)
+    for bb in range(m):
+        sl = 0.0
+        sh = 0.0
+        for j in range(F):
+            x = tile[at + N - j, bb]
+            sl += dec_lo[j] * x
+            sh += dec_hi[j] * x
+        ring_lo[rt, bb] = sl
+        ring_hi[rt, bb] = sh
 
-    Each (selected channel c, run b) is a lane l = c B + b, and lanes go in blocks of W: buf
-    (blocks, 2N, W) is the ring buffer (each sample at k and k + N), nancnt and ang (blocks, W)
-    the NaN count of each window and the angle lanes, state = [next write position, samples
-    since reset]; the other arguments are the tables of _compiled_plan.
+
+@nb.njit(cache=True)
+def _sort_keys(S, m, net):
+    # sort the int64 keys S[:, bb] ascending with the comparators net
+    for p in range(net.shape[0]):
+        i, j = net[p, 0], net[p, 1]
+        for bb in range(m):
+            a = S[i, bb]
+            b = S[j, bb]
+            S[i, bb] = a if a < b else b
+            S[j, bb] = b if a < b else a
+
+
+@nb.njit(cache=True)
+def _replace_key(S, E, M, m, r, x):
+    # in the ascending keys S[0..M-1, bb] (S[M] = _KEY_MAX), replace one key equal to r[bb]
+    # by x[bb]: E[1..M] = S without r (e[i] = S[i] if S[i] < r else S[i + 1]), E[0] = -1 (below
+    # every key), then the insertion of x, new[i] = min(max(e[i - 1], x), e[i])
+    for i in range(M):
+        for bb in range(m):
+            s = S[i, bb]
+            E[i + 1, bb] = s if s < r[bb] else S[i + 1, bb]
+    for bb in range(m):
+        E[0, bb] = -1
+    for i in range(M):
+        for bb in range(m):
+            p = E[i, bb]
+            v = p if p > x[bb] else x[bb]
+            e = E[i + 1, bb]
+            S[i, bb] = v if v < e else e
+
+
+@nb.njit(cache=True)
+def _merge_median(S, M, Dk, bnd_rows, bnd_net, Bk, m, n1, root, lam, kb):
+    # lam = median(|d_1|) / 0.6745 * sqrt(2 ln N) from the ascending keys S (the M interior
+    # |d_1|) and the d_1 rows bnd_rows of D (keys Dk), sorted into Bk: the r-th smallest
+    # (1-based) of the union is min over i + j = r of max(S_i, B_j) (S_0 = B_0 = -1, below all)
+    nb_ = bnd_rows.size
+    for i in range(nb_):
+        row = bnd_rows[i]
+        for bb in range(m):
+            Bk[i, bb] = Dk[row, bb] & _KEY_MAX
+    _sort_keys(Bk, m, bnd_net)
+    h = n1 // 2
+    for q in range(1 if n1 % 2 else 2):  # kb[0] = sorted[h], kb[1] = sorted[h - 1]
+        rank = h + 1 - q
+        for bb in range(m):
+            kb[q, bb] = _KEY_MAX
+        for j in range(max(0, rank - M), min(nb_, rank) + 1):
+            i = rank - j
+            for bb in range(m):
+                a = S[i - 1, bb] if i > 0 else -1
+                b = Bk[j - 1, bb] if j > 0 else -1
+                c = a if a > b else b
+                kb[q, bb] = c if c < kb[q, bb] else kb[q, bb]
+    f = kb.view(np.float64)
+    for bb in range(m):
+        med = f[0, bb] if n1 % 2 else 0.5 * (f[1, bb] + f[0, bb])
+        lam[bb] = med / _MAD_TO_SIGMA * root
+
+
+@nb.njit(cache=True)
+def _wavelet_kernel(
+    y, src, bm, nplain, nslide, ang, buf, dwr, nancnt, ring_lo, ring_hi, srt, state,
+    filt, rec_phase, dec, sdec, slide, rec_rows, thr_rows, net, dims, root,
+):  # fmt: skip
+    """One WaveletDenoiser step ([002] §12 reconstruction, steps 1-4) for the flat sample y
+    (runs x columns): push the sample, return the output (same shape).
+
+    Lanes (a selected channel of one run) go in blocks of at most W: lane bb of block k reads
+    y[src[k, bb]] (bm[k] lanes); the first nplain blocks hold the channels that are not
+    angles, the others the angles. buf (blocks, 2N, W) is the ring buffer of the samples (each
+    at k and k + N), dwr (blocks - nplain, 2N, W) that of the wrapped differences of the angle
+    blocks, nancnt and ang (blocks, W) the NaN count of each window and the angle lanes,
+    state = [next write position, samples since reset]. The first nslide blocks (nplain, or
+    0 if the plan has no sliding level 1) slide level 1: ring_lo / ring_hi (nslide, R, W) hold
+    the streaming filters at the last R samples (row t mod R), srt (nslide, 2, M + 1, W) the
+    M interior |d_1| of the last windows ending at an even / odd t, ascending, as int64 keys
+    (the bits of a |value|: the order of np.sort, NaN last), then a padding row. The other
+    arguments are the tables of _compiled_plan.
     """
-    nrun = y.shape[0]
+    out = y.copy()
+    nblk = buf.shape[0]
     N = buf.shape[1] // 2
     W = buf.shape[2]
     pos, count = state[0], state[1]
-    out = y.copy()
-    for c in range(cols.size):
-        for b in range(nrun):
-            v = y[b, cols[c]]
-            k, bb = divmod(c * nrun + b, W)
+    for k in range(nblk):
+        for bb in range(bm[k]):
+            v = y[src[k, bb]]
             if count >= N and np.isnan(buf[k, pos, bb]):
                 nancnt[k, bb] -= 1
             if np.isnan(v):
                 nancnt[k, bb] += 1
             buf[k, pos, bb] = v
             buf[k, pos + N, bb] = v
+    t = count  # index of the new sample since reset
+    M, k0, k1, R = dims[6], dims[7], dims[8], dims[9]
+    for k in range(nslide):
+        _slide_push(buf[k], pos, bm[k], filt[0], filt[1], ring_lo[k], ring_hi[k], t % R)
+    for k in range(nplain, nblk):
+        dw = dwr[k - nplain]
+        _wrapped_diff(buf[k], pos + N, bm[k], dw[pos])
+        dw[pos + N, : bm[k]] = dw[pos, : bm[k]]
     pos = pos + 1 if pos + 1 < N else 0
     count += 1
     state[0] = pos
     state[1] = count
-    lanes = cols.size * nrun
-    if count < N or lanes == 0:
+    if count < N or nblk == 0:
         return out
+    copy_a, copy_d, bnd_rows, win_rows, int_net, bnd_net = slide
+    xk = np.empty(W, dtype=np.int64)
+    rk = np.empty(W, dtype=np.int64)
+    E = np.empty((M + 1, W), dtype=np.int64)
+    if nslide:
+        # this window's sorted interior |d_1|: those of the window two samples ago without the
+        # oldest coefficient (now of age N - 2 k0), with the newest (age N - 2 - 2 k1); sorted
+        # in full on the first two windows
+        keys = ring_hi.view(np.int64)
+        par = t % 2
+        for k in range(nslide):
+            m = bm[k]
+            S = srt[k, par]
+            if count - N < 2:
+                for kk in range(k0, k1 + 1):
+                    row = (t - (N - 2 - 2 * kk) + R) % R
+                    for bb in range(m):
+                        S[kk - k0, bb] = keys[k, row, bb] & _KEY_MAX
+                _sort_keys(S, m, int_net)
+            else:
+                r_old = (t - (N - 2 * k0) + R) % R
+                r_new = (t - (N - 2 - 2 * k1) + R) % R
+                for bb in range(m):
+                    rk[bb] = keys[k, r_old, bb] & _KEY_MAX
+                    xk[bb] = keys[k, r_new, bb] & _KEY_MAX
+                _replace_key(S, E, M, m, rk, xk)
     V = np.empty((dims[0], W))
     V[N] = 0.0  # the zero row ("zero" mode padding); every other row is written before it is read
     D = np.empty((dims[1], W))
+    Dk = D.view(np.int64)
     T = np.empty((dims[2], W))
+    Bk = np.empty((max(1, bnd_rows.size), W), dtype=np.int64)
+    kb = np.empty((2, W), dtype=np.int64)
     lam = np.empty(W)
     cum = np.empty(W)
     bad = np.empty(W, dtype=np.bool_)
     final, soft = dims[4], dims[5] != 0
-    for k in range(buf.shape[0]):
-        l0 = k * W
-        m = min(W, lanes - l0)
+    for k in range(nblk):
+        m = bm[k]
         nbad = 0
         for bb in range(m):
             bad[bb] = nancnt[k, bb] > 0
             nbad += bad[bb]
         if nbad == m:
             continue  # every window holds a NaN: raw samples, already in out
-        _load_window(buf[k], pos, m, ang[k], V, cum)
-        for bb in range(m):  # a NaN anywhere in an unwrapped window reaches its last sample
-            bad[bb] = np.isnan(V[N - 1, bb]) if ang[k, bb] else bad[bb]
-        _decompose(V, D, m, dec_lo, dec_rows, dec_src, dec_clo, dec_chi)
-        _universal_threshold(D, T, m, net, dims, root, lam)
+        tile = buf[k]
+        if k < nslide:  # level 1 from the rings, but for the rows near the window's ends
+            for r in win_rows:
+                for bb in range(m):
+                    V[r, bb] = tile[pos + r, bb]
+            for jc in range(copy_a.shape[0]):
+                row, rr = copy_a[jc, 0], (t - copy_a[jc, 1] + R) % R
+                for bb in range(m):
+                    V[row, bb] = ring_lo[k, rr, bb]
+            for jc in range(copy_d.shape[0]):
+                row, rr = copy_d[jc, 0], (t - copy_d[jc, 1] + R) % R
+                for bb in range(m):
+                    D[row, bb] = ring_hi[k, rr, bb]
+            _decompose(V, D, m, filt[0], sdec[0], sdec[1], sdec[2], sdec[3])
+            _merge_median(srt[k, t % 2], M, Dk, bnd_rows, bnd_net, Bk, m, dims[2], root, lam, kb)
+        else:
+            if k < nplain:
+                for i in range(N):
+                    for bb in range(m):
+                        V[i, bb] = tile[pos + i, bb]
+            else:
+                _unwrap_window(tile, dwr[k - nplain], pos, m, V, cum)
+                for bb in range(m):  # a NaN anywhere in an unwrapped window reaches its last sample
+                    bad[bb] = np.isnan(V[N - 1, bb])
+            _decompose(V, D, m, filt[0], dec[0], dec[1], dec[2], dec[3])
+            _universal_threshold(D, T, m, net, dims, root, lam)
         _shrink(D, m, thr_rows, lam, soft)
         _reconstruct(V, D, m, rec_phase, rec_rows)
         for bb in range(m):
             if not bad[bb]:
-                c, b = divmod(l0 + bb, nrun)
                 v = V[final, bb]
-                out[b, cols[c]] = _wrap_scalar(v) if ang[k, bb] else v
+                out[src[k, bb]] = _wrap_scalar(v) if ang[k, bb] else v
     return out
 
 
@@ -666,7 +857,9 @@ class WaveletDenoiser(_Buffered):
     #   all of d_1 and only the coefficients the output reads (_read_plan), each summed term
     #   by term in pywt's order (bit for bit equal to this path on x86-64, where neither pywt
     #   nor numba fuses multiply-adds; tests/test_speed_equivalence.py checks agreement to
-    #   round-off). Setting _compiled = None on a new filter selects this path.
+    #   round-off). Setting _compiled = None on a new filter selects this path. The channels
+    #   that are not angles slide level 1 across calls (see the comment above _KERNEL_MODES):
+    #   only the level-1 coefficients near the window's ends are computed per call.
 
     def _read_plan(self) -> list | None:
         """rec[l] = (lo, hi), the indices of the level-l coefficients that the output sample
@@ -722,16 +915,38 @@ class WaveletDenoiser(_Buffered):
         self._all_cols = self.channels is None
         if self._compiled is not None:
             runs = int(np.prod(batch, dtype=np.int64))
-            lanes = n * runs  # lane c * runs + b: channel c of run b, in blocks of W lanes
-            W = max(1, min(_LANES, lanes))
-            blocks = -(-lanes // W)
-            ang = np.zeros(blocks * W, dtype=np.bool_)
-            ang[:lanes] = np.repeat(np.isin(np.arange(n), self._ang), runs)
-            ang = ang.reshape(blocks, W)
+            ints = self._compiled[-2]
+            M, R = int(ints[6]), int(ints[9])
+            width = self._shape[-1]
+            # lanes: selected channel c of run b reads y[b, cols[c]]; the channels without angle go first, in
+            # blocks of their own (the sliding path when the plan has one), then the angles
+            is_ang = np.isin(np.arange(n), self._ang)
+            groups = [np.flatnonzero(~is_ang), np.flatnonzero(is_ang)]
+            W = max(1, min(_LANES, max(g.size for g in groups) * runs))
+            src, bang = [], []
+            for g in groups:
+                flat = (np.arange(runs)[None, :] * width + self._cols[g][:, None]).ravel()  # channel-major
+                for i in range(0, flat.size, W):
+                    src.append(flat[i : i + W])
+                    bang.append(bool(is_ang[g[0]]))
+            blocks = len(src)
+            nplain = sum(not a for a in bang)
+            nslide = nplain if M else 0
+            bm = np.array([b.size for b in src], dtype=np.int64)
+            src_arr = np.zeros((blocks, W), dtype=np.int64)
+            ang = np.zeros((blocks, W), dtype=np.bool_)
+            for k, b in enumerate(src):
+                src_arr[k, : b.size] = b
+                ang[k, : b.size] = bang[k]
             buf = np.zeros((blocks, 2 * self.window, W))
             nancnt = np.zeros((blocks, W), dtype=np.int64)
+            dwr = np.zeros((blocks - nplain, 2 * self.window, W))
+            ring_lo = np.zeros((nslide, R, W))
+            ring_hi = np.zeros((nslide, R, W))
+            srt = np.full((nslide, 2, M + 1, W), _KEY_MAX, dtype=np.int64)
             state = np.zeros(2, dtype=np.int64)
-            self._kargs = (self._cols.astype(np.int64), ang, buf, nancnt, state) + self._compiled
+            self._kargs = (src_arr, bm, nplain, nslide, ang, buf, dwr, nancnt, ring_lo, ring_hi, srt, state)
+            self._kargs += self._compiled
             return
         self._tbuf = np.empty(batch + (n, 2 * self.window))
         self._nanbuf = np.zeros(batch + (n, self.window), dtype=bool)
@@ -811,7 +1026,7 @@ class WaveletDenoiser(_Buffered):
             return self._call_reference(y)
         if y.shape != self._shape:
             self._prepare(y)  # first call since reset (allocates), else raises
-        out = _wavelet_kernel(np.ascontiguousarray(y).reshape(-1, y.shape[-1]), *self._kargs)
+        out = _wavelet_kernel(np.ascontiguousarray(y).reshape(-1), *self._kargs)
         return out.reshape(y.shape)
 
     def _call_reference(self, y: np.ndarray) -> np.ndarray:
