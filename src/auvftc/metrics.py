@@ -463,6 +463,13 @@ def summarize_reference(t, e, u=None, *, dofs_names, t_start=0.0, tol=0.01, vali
 # --------------------------------------------------------------------------
 
 
+def _time_major(x: np.ndarray, n_t: int) -> np.ndarray:
+    """x (..., T, c) as a C-contiguous (T, R, c) array: a view when x is the moveaxis view of a
+    time-major buffer (the simulation's logs), a copy otherwise."""
+    xt = np.moveaxis(x.reshape((-1, n_t, x.shape[-1])), 1, 0)
+    return xt if xt.flags.c_contiguous else np.ascontiguousarray(xt)
+
+
 def _summarize_compiled(t, e, u, names, t_start, tol, valid) -> dict[str, np.ndarray]:
     """`summarize` by `_summary_kernel`; equal to `summarize_reference` to round-off.
 
@@ -482,10 +489,10 @@ def _summarize_compiled(t, e, u, names, t_start, tol, valid) -> dict[str, np.nda
         if np.isnan(ts) or ts > t[-1]:
             raise ValueError(f"t_start: must be <= t[-1]={t[-1]!r}, got {ts!r}")
         first = int(np.argmax(t >= ts))
-    e2 = np.ascontiguousarray(e.reshape((-1, n_t, n)))
-    u2 = np.ascontiguousarray(u.reshape((-1, n_t, u.shape[-1]))) if u is not None else np.zeros((e2.shape[0], n_t, 0))
+    eT = _time_major(e, n_t)
+    uT = _time_major(u, n_t) if u is not None else np.zeros((n_t, eT.shape[1], 0))
     tol_n = np.ascontiguousarray(np.broadcast_to(tol, (n,)), dtype=float)
-    per, settle_all, energy, chatter = _summary_kernel(t, e2, u2, first, np.ascontiguousarray(last), tol_n)
+    per, settle_all, energy, chatter = _summary_kernel(t, eT, uT, first, np.ascontiguousarray(last), tol_n)
     out: dict[str, np.ndarray] = {}
     for j, (key, _) in enumerate(_PER_DOF):
         for i, name in enumerate(names):
@@ -504,13 +511,54 @@ def _summary_kernel(t, e, u, first, last, tol):
     """Per run r: rms, mate, max_abs, iae, ise, itae, itse, settling per channel (R, 8, n),
     settling of all channels (R,), energy and summed chattering of u (R,).
 
-    Window [first, last[r]] (trapezoidal integrals, time weights |t|, means over its
-    duration, NaN if it has fewer than two samples; peak NaN if empty); settling on
-    [0, last[r]]: the first sample after the last one outside tol (NaN counts as outside),
-    inf if the last is outside, NaN if no sample is selected.
+    e (T, R, n) and u (T, R, m) are time-major (one pass in memory order). Window
+    [first, last[r]]: trapezoidal integrals with time weights |t|, means over its
+    duration, NaN if it has fewer than two samples; peak NaN if empty or if a value in it
+    is NaN. Settling on [0, last[r]]: the first sample after the last one outside tol (NaN
+    counts as outside), inf if the last is outside, NaN if no sample is selected.
     """
-    R, T, n = e.shape
+    T, R, n = e.shape
     m = u.shape[2]
+    s_abs = np.zeros((R, n))
+    s_sq = np.zeros((R, n))
+    s_tabs = np.zeros((R, n))
+    s_tsq = np.zeros((R, n))
+    peak = np.full((R, n), -np.inf)
+    last_out = np.full((R, n), -1)
+    u_sq = np.zeros((R, m))
+    u_tv = np.zeros((R, m))
+    for k in range(T):
+        tk = t[k]
+        h = t[k + 1] - tk if k + 1 < T else 0.0
+        wk = abs(tk)
+        wk1 = abs(t[k + 1]) if k + 1 < T else 0.0
+        for r in range(R):
+            b = last[r]
+            if k > b:
+                continue
+            in_win = k >= first
+            seg = in_win and k < b  # the segment [t_k, t_k+1] lies in the window
+            for i in range(n):
+                x0 = e[k, r, i]
+                a0 = abs(x0)
+                if not (a0 <= tol[i]):
+                    last_out[r, i] = k
+                if in_win and (a0 > peak[r, i] or a0 != a0):
+                    if peak[r, i] == peak[r, i]:  # NaN, once in, stays (as np.max)
+                        peak[r, i] = a0
+                if seg:
+                    x1 = e[k + 1, r, i]
+                    a1 = abs(x1)
+                    q0, q1 = x0 * x0, x1 * x1
+                    s_abs[r, i] += 0.5 * (a0 + a1) * h
+                    s_sq[r, i] += 0.5 * (q0 + q1) * h
+                    s_tabs[r, i] += 0.5 * (wk * a0 + wk1 * a1) * h
+                    s_tsq[r, i] += 0.5 * (wk * q0 + wk1 * q1) * h
+            if seg:
+                for j in range(m):
+                    y0, y1 = u[k, r, j], u[k + 1, r, j]
+                    u_sq[r, j] += 0.5 * (y0 * y0 + y1 * y1) * h
+                    u_tv[r, j] += abs(y1 - y0)
     per = np.full((R, 8, n), np.nan)
     settle_all = np.full(R, np.nan)
     energy = np.full(R, np.nan)
@@ -519,68 +567,33 @@ def _summary_kernel(t, e, u, first, last, tol):
         b = last[r]
         if b < 0:
             continue
-        a = first
-        # settling on [0, b]
-        last_out_all = -1
+        lo_all = -1
         for i in range(n):
-            last_out = -1
-            for k in range(b, -1, -1):
-                if not (abs(e[r, k, i]) <= tol[i]):
-                    last_out = k
-                    break
-            per[r, 7, i] = np.inf if last_out + 1 > b else t[last_out + 1]
-            if last_out > last_out_all:
-                last_out_all = last_out
-        settle_all[r] = np.inf if last_out_all + 1 > b else t[last_out_all + 1]
+            lo = last_out[r, i]
+            per[r, 7, i] = np.inf if lo + 1 > b else t[lo + 1]
+            lo_all = max(lo_all, lo)
+        settle_all[r] = np.inf if lo_all + 1 > b else t[lo_all + 1]
+        a = first
         if a > b:
             continue
         for i in range(n):
-            peak = -np.inf
-            for k in range(a, b + 1):
-                v = abs(e[r, k, i])
-                if v != v:  # NaN propagates, as in np.max
-                    peak = v
-                    break
-                if v > peak:
-                    peak = v
-            per[r, 2, i] = peak
+            per[r, 2, i] = peak[r, i]
         D = t[b] - t[a]
         if not (b > a and D > 0):
             continue
         for i in range(n):
-            s_abs = 0.0
-            s_sq = 0.0
-            s_tabs = 0.0
-            s_tsq = 0.0
-            for k in range(a, b):
-                h = t[k + 1] - t[k]
-                x0, x1 = e[r, k, i], e[r, k + 1, i]
-                a0, a1 = abs(x0), abs(x1)
-                q0, q1 = x0 * x0, x1 * x1
-                w0, w1 = abs(t[k]), abs(t[k + 1])
-                s_abs += 0.5 * (a0 + a1) * h
-                s_sq += 0.5 * (q0 + q1) * h
-                s_tabs += 0.5 * (w0 * a0 + w1 * a1) * h
-                s_tsq += 0.5 * (w0 * q0 + w1 * q1) * h
-            per[r, 0, i] = np.sqrt(s_sq / D)
-            per[r, 1, i] = s_abs / D
-            per[r, 3, i] = s_abs
-            per[r, 4, i] = s_sq
-            per[r, 5, i] = s_tabs
-            per[r, 6, i] = s_tsq
+            per[r, 0, i] = np.sqrt(s_sq[r, i] / D)
+            per[r, 1, i] = s_abs[r, i] / D
+            per[r, 3, i] = s_abs[r, i]
+            per[r, 4, i] = s_sq[r, i]
+            per[r, 5, i] = s_tabs[r, i]
+            per[r, 6, i] = s_tsq[r, i]
         if m > 0:
             en = 0.0
             tv = 0.0
             for j in range(m):
-                s_sq = 0.0
-                s_tv = 0.0
-                for k in range(a, b):
-                    h = t[k + 1] - t[k]
-                    x0, x1 = u[r, k, j], u[r, k + 1, j]
-                    s_sq += 0.5 * (x0 * x0 + x1 * x1) * h
-                    s_tv += abs(x1 - x0)
-                en += s_sq
-                tv += s_tv / D
+                en += u_sq[r, j]
+                tv += u_tv[r, j] / D
             energy[r] = en
             chatter[r] = tv
     return per, settle_all, energy, chatter

@@ -188,11 +188,13 @@ class Result:
         """e = η − η_d on the active DOFs (..., T, n), angles wrapped to [−π, π)."""
         from .rotations import wrap_angle
 
-        e = (self.eta - self.eta_ref)[..., list(self.dofs)]
+        # computed in the logs' memory order (time first) and returned as a (..., T, n) view
+        e = np.moveaxis(self.eta, -2, 0) - np.moveaxis(self.eta_ref, -2, 0)
+        e = e[..., list(self.dofs)] if len(self.dofs) < 6 else e
         ang = [i for i, d in enumerate(self.dofs) if d >= 3]
         if ang:
             e[..., ang] = wrap_angle(e[..., ang])
-        return e
+        return np.moveaxis(e, 0, -2)
 
     def to_xarray(self):
         """An `xarray.Dataset` with dims (*batch, time, dof|thruster)."""
