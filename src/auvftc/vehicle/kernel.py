@@ -78,9 +78,8 @@ def _add_restoring(W, Bf, rg, rb, cf, sf, ct, st, out):
 
 
 @nb.njit(cache=True, inline="always")
-def _coriolis_force(M, x, out):
-    # out += C(x) x for Fossen's C from mass matrix M (symmetric): with a = M11 x1 + M12 x2,
-    # b = M21 x1 + M22 x2, C(x) x = [x2 × a; x1 × a + x2 × b].
+def _momenta(M, x):
+    # the six components of M x (the momenta a = M11 x1 + M12 x2, b = M21 x1 + M22 x2 of Fossen's C)
     a0 = a1 = a2 = b0 = b1 = b2 = 0.0
     for j in range(6):
         a0 += M[0, j] * x[j]
@@ -89,6 +88,14 @@ def _coriolis_force(M, x, out):
         b0 += M[3, j] * x[j]
         b1 += M[4, j] * x[j]
         b2 += M[5, j] * x[j]
+    return a0, a1, a2, b0, b1, b2
+
+
+@nb.njit(cache=True, inline="always")
+def _coriolis_force(M, x, out):
+    # out += C(x) x for Fossen's C from mass matrix M (symmetric): with a = M11 x1 + M12 x2,
+    # b = M21 x1 + M22 x2, C(x) x = [x2 × a; x1 × a + x2 × b].
+    a0, a1, a2, b0, b1, b2 = _momenta(M, x)
     u, v, w, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5]
     out[0] += q * a2 - r * a1
     out[1] += r * a0 - p * a2
@@ -316,14 +323,7 @@ def inertial_matrices(eta, eta_dot, M, D_L, D_Q, W, Bf, rg, rb, M_eta, C_eta, D_
         Jdot[5, 4] = cf / ct * dphi + sf * st / ct**2 * dtheta
         Jdot[5, 5] = -sf / ct * dphi + cf * st / ct**2 * dtheta
         # C(ν) from the total mass matrix (Fossen eq. 3.46)
-        a0 = a1 = a2 = c0 = c1 = c2 = 0.0
-        for j in range(6):
-            a0 += M[0, j] * nu[j]
-            a1 += M[1, j] * nu[j]
-            a2 += M[2, j] * nu[j]
-            c0 += M[3, j] * nu[j]
-            c1 += M[4, j] * nu[j]
-            c2 += M[5, j] * nu[j]
+        a0, a1, a2, c0, c1, c2 = _momenta(M, nu)
         for i in range(6):
             for j in range(6):
                 C[i, j] = 0.0
