@@ -153,6 +153,8 @@ class Result:
 
     `status` and `reason` are per run (arrays of the batch shape); `valid` (..., T)
     marks samples before divergence; `t_diverged` is NaN for runs that did not diverge.
+    A result recorded with ``record="metrics"`` (see `run_loop`) has None for the series
+    the metrics do not read.
     """
 
     t: np.ndarray
@@ -199,6 +201,10 @@ class Result:
     def to_xarray(self):
         """An `xarray.Dataset` with dims (*batch, time, dof|thruster)."""
         import xarray as xr
+
+        missing = [name for name in _CORE_LOGS if getattr(self, name) is None]
+        if missing:
+            raise ValueError(f"this result was recorded with record='metrics': no time series of {', '.join(missing)}")
 
         batch_dims = tuple(f"run{i}" if i else "run" for i in range(len(self.batch_shape)))
         td = batch_dims + ("time",)
@@ -292,9 +298,11 @@ def run_loop(
     `seed` with `numpy.random.SeedSequence`; a list gives one seed per run of the batch, and run i's
     streams then derive from seed i alone (the same as a single run with that seed). The controller only ever receives
     `Feedback` and the reference sample, never the plant, current or faults. With
-    ``record="metrics"`` only what the metrics read is logged (states, references, commands,
-    forces, environment, estimates): no controller diagnostics, measurements or fault flags,
-    which saves a (T, B, ...) array each in a campaign that keeps only metrics.
+    ``record="metrics"`` only what the metrics read is logged: η, η_d, u_applied and the
+    estimates (with an observer also ν, u_cmd, τ and the environment, for the estimation
+    truth); the Result's other series (e.g. ``nu``, ``eta_dot_ref``) are None, and there are
+    no controller diagnostics, measurements or fault flags. A campaign that keeps only
+    metrics saves a (T, B, ...) array for each.
     """
     single = np.ndim(eta0) == 1
     eta = np.array(np.atleast_2d(eta0), dtype=float)
@@ -314,10 +322,18 @@ def run_loop(
     T = N + 1
     t_grid = np.arange(T) * timing.dt_control
 
+    if record not in ("all", "metrics"):
+        raise ValueError(f"record: must be 'all' or 'metrics', got {record!r}")
+    full_record = record == "all"
+    # record="metrics": the tracking and effort metrics read η, η_d and u_applied; the estimation
+    # metrics also read what `_estimation_truth` needs (ν, u_cmd, τ and the environment)
+    keep = set(_CORE_LOGS) if full_record else {"eta", "eta_ref", "u_applied"} | ({"nu", "u_cmd", "tau"} if observer is not None else set())
     logs = {
         name: np.full((T, B, width), np.nan)
         for name, width in (("eta", 6), ("nu", 6), ("eta_ref", 6), ("eta_dot_ref", 6), ("u_cmd", m), ("u_applied", m), ("tau", 6))
+        if name in keep
     }
+    log_env = environment is not None and (full_record or observer is not None)
     diag_logs: dict[str, np.ndarray] = {}
     if feedback not in ("true-state", "measured", "observer"):
         raise ValueError(f"feedback: must be 'true-state', 'measured' or 'observer', got {feedback!r}")
@@ -325,9 +341,6 @@ def run_loop(
         raise ValueError(f"feedback: {feedback!r} needs sensors")
     if feedback == "observer" and observer is None:
         raise ValueError("feedback: 'observer' needs an observer")
-    if record not in ("all", "metrics"):
-        raise ValueError(f"record: must be 'all' or 'metrics', got {record!r}")
-    full_record = record == "all"
     batch_shape = () if single else (B,)
     if isinstance(seed, (list, tuple)):  # one seed per run: run i's streams come from seed i only
         if single or len(seed) != B:
@@ -350,7 +363,7 @@ def run_loop(
                 logs["y_filtered"] = np.full((T, B, 12), np.nan)
         if full_record:
             logs["sensor_faults_active"] = np.zeros((T, B, len(sensors.faults)), dtype=bool)
-    if environment is not None:
+    if log_env:
         logs["v_c"] = np.full((T, B, 3), np.nan)
         logs["tau_d"] = np.full((T, B, 6), np.nan)
     est_logs: dict[str, np.ndarray] = {}
@@ -420,6 +433,8 @@ def run_loop(
 
     active_mask = np.zeros(6, dtype=bool)
     active_mask[list(dofs)] = True
+    log_eta, log_eta_ref, log_u_applied = logs["eta"], logs["eta_ref"], logs["u_applied"]
+    log_nu, log_u_cmd, log_tau, log_eta_dot_ref = (logs.get(n) for n in ("nu", "u_cmd", "tau", "eta_dot_ref"))
     k = 0
     ref = reference(0.0)
     controller.reset(0.0, observe(0.0), ref)
@@ -442,13 +457,15 @@ def run_loop(
             u_app = actuators(t, u_cmd)
             u_prev = actuators.thrusters.saturate(u_cmd)
             tau = actuators.thrusters.force(u_app)
-            logs["eta"][k] = eta
-            logs["nu"][k] = nu
-            logs["eta_ref"][k] = ref.eta
-            logs["eta_dot_ref"][k] = ref.eta_dot
-            logs["u_cmd"][k] = u_cmd
-            logs["u_applied"][k] = u_app
-            logs["tau"][k] = tau
+            log_eta[k] = eta
+            log_eta_ref[k] = ref.eta
+            log_u_applied[k] = u_app
+            if log_nu is not None:
+                log_nu[k] = nu
+                log_u_cmd[k] = u_cmd
+                log_tau[k] = tau
+            if log_eta_dot_ref is not None:
+                log_eta_dot_ref[k] = ref.eta_dot
             if actuators.faults and full_record:
                 logs["thruster_faults_active"][k] = actuators.active(t, B)
             for name, val in (controller.diagnostics.items() if full_record else ()):
@@ -463,8 +480,9 @@ def run_loop(
                 vc_k, tau_d = environment.sample(t, view(eta))
                 vc[:] = vc_k
                 tau_total[:] = tau + tau_d
-                logs["v_c"][k] = vc
-                logs["tau_d"][k] = tau_d
+                if log_env:
+                    logs["v_c"][k] = vc
+                    logs["tau_d"][k] = tau_d
             else:
                 tau_total[:] = tau
             rk4_steps(eta, nu, tau_total, vc, timing.dt_plant, timing.substeps, lim, eta_dot, code, *params)
@@ -481,7 +499,7 @@ def run_loop(
     wall = _time.perf_counter() - t_start
     if progress is not None:
         progress(1.0)
-    if environment is not None and N > 0:  # the last sample has no period after it: hold the last values
+    if log_env and N > 0:  # the last sample has no period after it: hold the last values
         logs["v_c"][N] = logs["v_c"][N - 1]
         logs["tau_d"][N] = logs["tau_d"][N - 1]
     valid = np.arange(T)[None, :] <= last_valid[:, None]  # (B, T)
@@ -492,7 +510,7 @@ def run_loop(
         return a[0] if single else a
 
     signals = {name: out(buf) for name, buf in logs.items() if name not in _CORE_LOGS}
-    core = {name: out(logs[name]) for name in _CORE_LOGS}
+    core = {name: (out(logs[name]) if name in logs else None) for name in _CORE_LOGS}
     if observer is not None:
         signals.update(_estimation_truth(vehicles, nominal or vehicles[0], core, signals, actuators.thrusters, single))
     return Result(
@@ -528,7 +546,7 @@ def _estimation_truth(vehicles, nominal, core, signals, thrusters, single) -> di
     eta, nu = core["eta"], core["nu"]
     if len(vehicles) != 1 and len({id(v) for v in vehicles}) > 1:  # per-run plants: run by run
         rows = [
-            _estimation_truth([v], nominal, {k: a[i] for k, a in core.items()}, {k: a[i] for k, a in signals.items()}, thrusters, True)
+            _estimation_truth([v], nominal, {k: a[i] for k, a in core.items() if a is not None}, {k: a[i] for k, a in signals.items()}, thrusters, True)
             for i, v in enumerate(vehicles)
         ]
         return {k: np.stack([r[k] for r in rows]) for k in rows[0]}

@@ -123,8 +123,32 @@ def test_metrics_record_keeps_the_metrics_and_drops_the_other_logs():
     assert {"y", "sensor_faults_active", "thruster_faults_active"} <= set(full.signals)
     assert not {"y", "y_filtered", "sensor_faults_active", "thruster_faults_active"} & set(lean.signals)
     assert lean.diagnostics == {} and full.diagnostics
+    assert lean.nu is None and lean.eta_dot_ref is None and "v_c" not in lean.signals  # no observer: not needed
+    with pytest.raises(ValueError, match="record='metrics'"):
+        lean.to_xarray()
     for k, v in full.metrics.items():
         if k != "status":
             np.testing.assert_array_equal(lean.metrics[k], v, err_msg=k)
     with pytest.raises(ValueError, match="^record: must be"):
         build_batch(scs).run(record="some")
+
+
+def test_metrics_record_with_an_observer_keeps_the_estimation_metrics():
+    from auvftc.scenario import load_scenario
+
+    d = yaml.safe_load(load_scenario("s003_ismc").text)
+    d["timing"]["duration"] = 3.0
+    d["metrics"] = {"t_start": 0.0, "estimation_early": 1.5}
+    d["environment"]["disturbances"][0]["start"] = 1.0
+    scs = []
+    for i, mass in enumerate((0.05, 0.15)):  # per-run plants: the estimation truth is computed run by run
+        d["vehicle"]["uncertainty"]["mass"] = mass
+        d["seed"] = i
+        scs.append(scenario_from_text(yaml.safe_dump(d), f"ismc{i}"))
+    full = build_batch(scs).run()
+    lean = build_batch(scs).run(record="metrics")
+    est = [k for k in full.metrics if k.startswith("est_")]
+    assert len(est) >= 10 and lean.nu is not None and "v_c" in lean.signals
+    for k, v in full.metrics.items():
+        if k != "status":
+            np.testing.assert_array_equal(lean.metrics[k], v, err_msg=k)
