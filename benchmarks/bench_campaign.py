@@ -11,7 +11,7 @@ mean; the two sensor faults at 50 s) with N runs of the proposed method, on this
 
 The issue's target is 1 000 runs in ≤ 60 s on 2 cores.
 
-    python benchmarks/bench_campaign.py [--runs 1000] [--batch-size 250] [--singles 8] [--dask]
+    python benchmarks/bench_campaign.py [--runs 1000] [--batch-size 500] [--singles 8] [--dask]
 """
 
 from __future__ import annotations
@@ -48,7 +48,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=1000)
     ap.add_argument("--duration", type=float, default=200.0, help="simulated seconds per run (issue: 200 s at 100 Hz)")
-    ap.add_argument("--batch-size", type=int, default=250)
+    ap.add_argument("--batch-size", type=int, default=500)
     ap.add_argument("--singles", type=int, default=8, help="runs simulated one by one for the batching speed-up (0: skip)")
     ap.add_argument("--dask", action="store_true", help="also time a Dask LocalCluster with 1 and 2 workers")
     ap.add_argument("--dask-runs", type=int, default=250)

@@ -72,7 +72,8 @@ All randomness comes from the ``numpy.random.Generator`` passed to
 :meth:`SensorSuite.reset`: it is used once to seed one child stream per
 sensor (in list order), and each sensor draws, at each of its samples, one
 standard-normal array for the white noise and one for the random-walk
-increment (always both, even when a sigma is zero). The same seed therefore
+increment (always both, even when one sigma is zero; a sensor with no noise at
+all draws nothing, which changes no value). The same seed therefore
 gives bit-identical measurements, and changing one sensor's parameters or
 rate does not change the other sensors' noise. With one generator per run
 (a list, for a batch ``(B,)``), run i's streams derive from generator i only,
@@ -350,7 +351,7 @@ class Sensor:
 class _SensorState:
     """Per-sensor run state (owned by the suite)."""
 
-    __slots__ = ("noise", "k", "t_sample", "b", "held", "faults", "b_fixed_for")
+    __slots__ = ("noise", "k", "t_sample", "b", "held", "faults", "b_fixed_for", "white_off")
 
     def __init__(self, noise: NormalBlocks, b: np.ndarray, held: np.ndarray, t0: float) -> None:
         self.noise = noise
@@ -362,6 +363,7 @@ class _SensorState:
         # The random_walk array for which b provably never changes (all zero, and no -0.0 in b,
         # so that b + (+-0) == b bit for bit); None: update b at every sample.
         self.b_fixed_for: np.ndarray | None = None
+        self.white_off = False  # white_sigma is zero for every run: no white noise is added
 
 
 class SensorSuite:
@@ -478,6 +480,7 @@ class SensorSuite:
             rw = s.random_walk
             if not np.any(rw) and not np.any(np.signbit(st.b) & (st.b == 0)):
                 st.b_fixed_for = rw
+            st.white_off = not np.any(s.white_sigma)
         self._states = states
         self._checked_shapes = None
         self._plan = [
@@ -581,13 +584,16 @@ class SensorSuite:
         self, s: Sensor, st: _SensorState, t: float, src: np.ndarray, off: int, is_attitude: bool
     ) -> None:
         # Draw both normal arrays at every sample, in a fixed order: one call of shape
-        # (2,) + batch + (3,) gives exactly the white draw then the step draw.
-        z = st.noise.next()
-        white = z[0]
-        h = t - st.t_sample  # st.t_sample starts at t0, so std(b(t)) = sigma_rw sqrt(t - t0)
+        # (2,) + batch + (3,) gives exactly the white draw then the step draw. A sensor
+        # without any noise draws nothing (its stream is its own, so no other value changes).
         rw = s.random_walk
-        if rw is not st.b_fixed_for:  # otherwise b + 0 * step == b exactly
-            st.b = st.b + rw * math.sqrt(max(h, 0.0)) * z[1]
+        noiseless = rw is st.b_fixed_for and st.white_off
+        if not noiseless:
+            z = st.noise.next()
+            white = z[0]
+            h = t - st.t_sample  # st.t_sample starts at t0, so std(b(t)) = sigma_rw sqrt(t - t0)
+            if rw is not st.b_fixed_for:  # otherwise b + 0 * step == b exactly
+                st.b = st.b + rw * math.sqrt(max(h, 0.0)) * z[1]
         st.t_sample = t
         if st.faults:
             batch = self._batch
@@ -600,7 +606,7 @@ class SensorSuite:
                 value[..., col] = out
         else:
             value = src[..., off : off + 3]  # broadcast to batch + (3,) by the noise term below
-        meas = value + s.white_sigma * white + st.b
+        meas = value + st.b if noiseless else value + s.white_sigma * white + st.b
         if is_attitude:
             meas = _wrap_out_of_range(meas)
         bad = np.isnan(meas)
