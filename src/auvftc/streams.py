@@ -14,11 +14,9 @@ calls with shape `event`: blocking changes no number, only the call count.
 
 from __future__ import annotations
 
-from typing import Sequence
-
 import numpy as np
 
-__all__ = ["NormalBlocks", "generators", "run_generators", "child_generators"]
+__all__ = ["NormalBlocks", "generators", "child_generators"]
 
 #: Samples drawn per refill (the value only trades memory against Python calls).
 BLOCK = 256
@@ -33,11 +31,6 @@ def generators(rng, batch_shape: tuple[int, ...]) -> np.random.Generator | list[
             raise ValueError(f"rng: {len(rng)} per-run generators need batch_shape ({len(rng)},), got {tuple(batch_shape)}")
         return list(rng)
     raise ValueError(f"rng: must be a numpy.random.Generator or a list of them (one per run), got {type(rng).__name__}")
-
-
-def run_generators(seeds: Sequence[np.random.SeedSequence]) -> list[np.random.Generator]:
-    """One default generator per run from per-run seed sequences."""
-    return [np.random.default_rng(s) for s in seeds]
 
 
 def child_generators(rng, n: int):

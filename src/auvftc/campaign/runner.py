@@ -161,31 +161,30 @@ def run_campaign(
     if on_batch:
         on_batch(-1, already, 0.0)
     path = str(Path(camp.file).resolve())
+
+    def store(futs, as_completed) -> None:
+        """Write every batch as soon as its future completes (the same for both executors)."""
+        nonlocal n_done
+        for fut in as_completed(futs):
+            b = futs[fut]
+            df, series = fut.result()
+            _write_batch(out, b, df, series)
+            n_done += len(plan[b]) * runs_per_batch
+            if on_batch:
+                on_batch(b, already + n_done, time.perf_counter() - t0)
+
     if scheduler:
         from distributed import Client, as_completed
 
         with Client(scheduler) as client:
-            futs = {client.submit(_batch_task, path, idx, camp.spec.timeseries, key=f"{camp.spec.name}-batch-{b}", retries=3): b for b, idx in todo}
-            for fut in as_completed(futs):
-                b = futs[fut]
-                df, series = fut.result()
-                _write_batch(out, b, df, series)
-                n_done += len(plan[b]) * runs_per_batch
-                if on_batch:
-                    on_batch(b, already + n_done, time.perf_counter() - t0)
+            store({client.submit(_batch_task, path, idx, camp.spec.timeseries, key=f"{camp.spec.name}-batch-{b}", retries=3): b
+                   for b, idx in todo}, as_completed)
     else:
         from concurrent.futures import ProcessPoolExecutor, as_completed
 
         ex = ProcessPoolExecutor(max_workers=workers or os.cpu_count())
         try:
-            futs = {ex.submit(_batch_task, path, idx, camp.spec.timeseries): b for b, idx in todo}
-            for fut in as_completed(futs):
-                b = futs[fut]
-                df, series = fut.result()
-                _write_batch(out, b, df, series)
-                n_done += len(plan[b]) * runs_per_batch
-                if on_batch:
-                    on_batch(b, already + n_done, time.perf_counter() - t0)
+            store({ex.submit(_batch_task, path, idx, camp.spec.timeseries): b for b, idx in todo}, as_completed)
         except BaseException:
             ex.shutdown(wait=False, cancel_futures=True)
             raise
