@@ -24,11 +24,8 @@ def _one(name: str):
     res = simulate(load_scenario(name))
     out = {}
     for k, v in res.metrics.items():
-        if isinstance(v, (str, bytes)):
-            out[k] = str(v)
-        else:
-            a = np.asarray(v, dtype=float)
-            out[k] = a.tolist()
+        a = np.asarray(v)
+        out[k] = a.astype(float).tolist() if a.dtype.kind in "biuf" else np.asarray(a, dtype=str).tolist()
     out["_status"] = str(res.status)
     return name, out
 

@@ -12,7 +12,12 @@ period, at increasing times ``t``:
 * ``tau_d`` (..., 6) is the **body-frame** generalised disturbance force
   [X, Y, Z, K, M, N] (N, N m) added to τ in M ν̇ + … = τ + τ_d.
 
-Both are held constant by the plant over the period. Output shapes are
+The current also gives its rate ``current.rate(t)`` (inertial v̇_c, m/s²): the plant's
+relative-motion model needs ν̇_c = [−S(ω) Rᵀ v_c + Rᵀ v̇_c; 0] (`auvftc.vehicle.model`).
+τ_d is held constant by the plant over the period; the current is evaluated at each RK4
+stage as v_c + s·v̇_c (s the time since the sample), so a constant current is exact and a
+sampled random current (rate 0) is held over the period while the rotational term of ν̇_c
+follows the vehicle's motion. Output shapes are
 ``broadcast(batch_shape, eta.shape[:-1]) + (3,)`` and ``+ (6,)``, where
 ``batch_shape`` is given to :meth:`Environment.reset`.
 
@@ -100,10 +105,12 @@ PAPER004_SINUSOIDS: dict[str, list[float]] = {
 
 @runtime_checkable
 class Current(Protocol):
-    """An inertial-frame current velocity ``sample(t, eta) -> v_c (..., 3)``."""
+    """An inertial-frame current velocity ``sample(t, eta) -> v_c (..., 3)`` (m/s) and its
+    rate ``rate(t) -> v̇_c`` (m/s², (..., 3) or broadcastable) over the period that starts at t."""
 
     def reset(self, t0: float, rng: np.random.Generator | None, batch_shape: tuple = ()) -> None: ...
     def sample(self, t: float, eta: np.ndarray | None = None) -> np.ndarray: ...
+    def rate(self, t: float) -> np.ndarray | float: ...
 
 
 @runtime_checkable
@@ -288,6 +295,10 @@ class ConstantCurrent(_Stateless):
         _time(t)
         shape = _out_shape(self.batch_shape, _eta(eta))
         return _broadcast_copy(self.velocity, shape + (3,))
+
+    def rate(self, t: float) -> float:
+        """v̇_c = 0: the current is constant."""
+        return 0.0
 
     def __repr__(self) -> str:
         return f"ConstantCurrent(speed={self.speed!r}, alpha={self.alpha!r}, beta={self.beta!r})"
@@ -518,6 +529,15 @@ class GaussMarkovCurrent:
             self._vc = self._velocity()
         shape = _out_shape(self.batch_shape, _eta(eta))
         return _broadcast_copy(self._vc, shape + (3,))
+
+    def rate(self, t: float) -> float:
+        """v̇_c = 0 over the coming period: the sampled current is held (zero-order hold).
+
+        The Gauss–Markov amplitude is driven by white noise, so its derivative does not
+        exist as a function; holding the sample over the control period (the plant still
+        sees the rotational part −S(ω)Rᵀv_c of ν̇_c) is the consistent discrete reading.
+        """
+        return 0.0
 
     def __repr__(self) -> str:
         return (
@@ -919,6 +939,10 @@ class Environment:
         for c in self.components():
             c.reset(t0, rng, self.batch_shape)
         self._t = t0
+
+    def current_rate(self, t: float) -> np.ndarray | float:
+        """v̇_c (m/s², inertial) of the current over the period starting at ``t`` (0 without one)."""
+        return 0.0 if self.current is None else self.current.rate(t)
 
     def sample(self, t: float, eta: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """(v_c (..., 3) inertial, τ_d (..., 6) body) at time ``t`` and pose(s) ``eta``."""

@@ -376,6 +376,7 @@ def run_loop(
     t_div = np.full(B, np.nan)
     reasons = np.array([""] * B, dtype=object)
     vc = np.zeros((B, 3))
+    vc_dot = np.zeros((B, 3))
     tau_total = np.zeros((B, 6))
     eta_dot = body_to_inertial(eta, nu)
 
@@ -479,13 +480,14 @@ def run_loop(
             if environment is not None:
                 vc_k, tau_d = environment.sample(t, view(eta))
                 vc[:] = vc_k
+                vc_dot[:] = environment.current_rate(t)
                 tau_total[:] = tau + tau_d
                 if log_env:
                     logs["v_c"][k] = vc
                     logs["tau_d"][k] = tau_d
             else:
                 tau_total[:] = tau
-            rk4_steps(eta, nu, tau_total, vc, timing.dt_plant, timing.substeps, lim, eta_dot, code, *params)
+            rk4_steps(eta, nu, tau_total, vc, vc_dot, timing.dt_plant, timing.substeps, lim, eta_dot, code, *params)
             newly = (code != 0) & np.isnan(t_div)
             if newly.any():
                 for i in np.flatnonzero(newly):
@@ -553,8 +555,9 @@ def _estimation_truth(vehicles, nominal, core, signals, thrusters, single) -> di
     plant = vehicles[0]
     tau = core["tau"] + (signals["tau_d"] if "tau_d" in signals else 0.0)
     nu_c = plant.current_body(eta, signals["v_c"]) if "v_c" in signals else 0.0
+    nu_c_dot = plant.current_body_rate(eta, nu, signals["v_c"]) if "v_c" in signals else 0.0  # v̇_c is not logged: the truth assumes a held current (rate 0, every bundled current)
     with np.errstate(all="ignore"):
-        nu_dot = plant.acceleration(eta, nu, tau, nu_c)
+        nu_dot = plant.acceleration(eta, nu, tau, nu_c, nu_c_dot=nu_c_dot)
         eta_dot = body_to_inertial(eta, nu)
         eta_ddot = plant.select(np.einsum("...ij,...j->...i", jacobian(eta), nu_dot) + np.einsum("...ij,...j->...i", jacobian_dot(eta, nu), nu))
         u_sat = thrusters.saturate(core["u_cmd"])

@@ -1,8 +1,9 @@
 """The numba plant kernel (vehicle/kernel.py) against its readable NumPy reference.
 
 The reference is VehicleModel.kinematics + VehicleModel.acceleration with the body-frame
-current VehicleModel.current_body, integrated by a plain NumPy RK4 written here (DESIGN.md §7:
-a compiled kernel must agree with the NumPy functions to round-off on random states).
+current VehicleModel.current_body and its rate VehicleModel.current_body_rate, integrated by
+a plain NumPy RK4 written here (a compiled kernel must agree with the NumPy functions to
+round-off on random states).
 """
 
 from __future__ import annotations
@@ -43,28 +44,31 @@ def random_state(rng):
     return eta, nu
 
 
-def reference_f(veh, eta, nu, tau, vc):
-    """(η̇, ν̇) from the NumPy model, current given in the inertial frame."""
+def reference_f(veh, eta, nu, tau, vc, vcd=0.0):
+    """(η̇, ν̇) from the NumPy model, current v_c and its rate v̇_c given in the inertial frame."""
     nu_c = veh.current_body(eta, vc)
-    return veh.kinematics(eta, nu), veh.acceleration(eta, nu, tau, nu_c=nu_c)
+    nu_c_dot = veh.current_body_rate(eta, nu, vc, vcd)
+    return veh.kinematics(eta, nu), veh.acceleration(eta, nu, tau, nu_c=nu_c, nu_c_dot=nu_c_dot)
 
 
-def reference_rk4(veh, eta, nu, tau, vc, dt, nsteps=1):
-    for _ in range(nsteps):
-        k1 = reference_f(veh, eta, nu, tau, vc)
-        k2 = reference_f(veh, eta + 0.5 * dt * k1[0], nu + 0.5 * dt * k1[1], tau, vc)
-        k3 = reference_f(veh, eta + 0.5 * dt * k2[0], nu + 0.5 * dt * k2[1], tau, vc)
-        k4 = reference_f(veh, eta + dt * k3[0], nu + dt * k3[1], tau, vc)
+def reference_rk4(veh, eta, nu, tau, vc, dt, nsteps=1, vcd=np.zeros(3)):
+    for j in range(nsteps):
+        s0 = j * dt
+        k1 = reference_f(veh, eta, nu, tau, vc + s0 * vcd, vcd)
+        k2 = reference_f(veh, eta + 0.5 * dt * k1[0], nu + 0.5 * dt * k1[1], tau, vc + (s0 + dt / 2) * vcd, vcd)
+        k3 = reference_f(veh, eta + 0.5 * dt * k2[0], nu + 0.5 * dt * k2[1], tau, vc + (s0 + dt / 2) * vcd, vcd)
+        k4 = reference_f(veh, eta + dt * k3[0], nu + dt * k3[1], tau, vc + (s0 + dt) * vcd, vcd)
         eta = eta + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
         nu = nu + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
     return eta, nu
 
 
-def force_scale(veh, eta, nu, tau, vc):
+def force_scale(veh, eta, nu, tau, vc, vcd=0.0):
     """Magnitude of the terms summed in ν̇, mapped through |M⁻¹|: the round-off yardstick."""
     nu_r = nu - veh.current_body(eta, vc)
     terms = (
         np.abs(tau)
+        + np.abs(veh.M_A) @ np.abs(veh.current_body_rate(eta, nu, vc, vcd))
         + np.abs(veh.coriolis(nu, nu_r))
         + np.abs(veh.damping(nu_r)) @ np.abs(nu_r)
         + np.abs(veh.restoring(eta))
@@ -73,25 +77,27 @@ def force_scale(veh, eta, nu, tau, vc):
     return np.abs(veh.M_inv) @ terms
 
 
-def kernel_derivative(veh, eta, nu, tau, vc):
+def kernel_derivative(veh, eta, nu, tau, vc, vcd=np.zeros(3)):
     p = plant_params(veh, 1)
     deta, dnu, nu_r, f = np.empty(6), np.empty(6), np.empty(6), np.empty(6)
     _derivative(
-        np.array(eta), np.array(nu), np.array(tau), np.array(vc),
+        np.array(eta), np.array(nu), np.array(tau), np.array(vc), np.array(vcd, dtype=float),
         p.M_RB[0], p.M_A[0], p.M_inv[0], p.D_L[0], p.D_Q[0], float(p.W[0]), float(p.Bf[0]), p.r_g[0], p.r_b[0],
         deta, dnu, nu_r, f,
     )
     return deta, dnu
 
 
-def kernel_step(vehicles, eta, nu, tau, vc, dt, nsub=1, limits=NO_LIMITS, code=None):
+def kernel_step(vehicles, eta, nu, tau, vc, dt, nsub=1, limits=NO_LIMITS, code=None, vcd=None):
     eta = np.array(eta, dtype=float)
     nu = np.array(nu, dtype=float)
     B = eta.shape[0]
     eta_dot = np.zeros((B, 6))
     code = np.zeros(B, dtype=np.int64) if code is None else np.array(code, dtype=np.int64)
     p = plant_params(vehicles, B)
-    rk4_steps(eta, nu, np.array(tau, dtype=float), np.array(vc, dtype=float), dt, nsub, np.asarray(limits, dtype=float),
+    vc = np.array(vc, dtype=float)
+    vcd = np.zeros_like(vc) if vcd is None else np.array(vcd, dtype=float)
+    rk4_steps(eta, nu, np.array(tau, dtype=float), vc, vcd, dt, nsub, np.asarray(limits, dtype=float),
               eta_dot, code, *p)
     return eta, nu, eta_dot, code
 
@@ -110,10 +116,11 @@ def test_derivative_matches_numpy_model(seed, dofs):
         eta, nu = veh.mask(eta), veh.mask(nu)
         tau = rng.normal(size=6) * 100
         vc = rng.normal(size=3) * 0.5
-        deta_ref, dnu_ref = reference_f(veh, eta, nu, tau, vc)
-        deta, dnu = kernel_derivative(veh, eta, nu, tau, vc)
+        vcd = rng.normal(size=3) * 0.2
+        deta_ref, dnu_ref = reference_f(veh, eta, nu, tau, vc, vcd)
+        deta, dnu = kernel_derivative(veh, eta, nu, tau, vc, vcd)
         np.testing.assert_allclose(deta, deta_ref, rtol=RTOL, atol=RTOL * np.abs(nu).max() / np.cos(eta[4]))
-        np.testing.assert_allclose(dnu, dnu_ref, rtol=RTOL, atol=RTOL * force_scale(veh, eta, nu, tau, vc).max())
+        np.testing.assert_allclose(dnu, dnu_ref, rtol=RTOL, atol=RTOL * force_scale(veh, eta, nu, tau, vc, vcd).max())
         inactive = [i for i in range(6) if i not in dofs]
         np.testing.assert_array_equal(dnu[inactive], 0.0)
 
@@ -141,11 +148,11 @@ def test_rk4_steps_match_numpy_rk4(seed, dofs, nsub):
     for _ in range(3):
         eta0, nu0 = random_state(rng)
         eta0, nu0 = veh.mask(eta0), veh.mask(nu0)
-        tau, vc = rng.normal(size=6) * 100, rng.normal(size=3) * 0.5
-        eta_ref, nu_ref = reference_rk4(veh, eta0, nu0, tau, vc, dt, nsub)
-        eta, nu, eta_dot, code = kernel_step(veh, eta0[None], nu0[None], tau[None], vc[None], dt, nsub)
+        tau, vc, vcd = rng.normal(size=6) * 100, rng.normal(size=3) * 0.5, rng.normal(size=3) * 0.2
+        eta_ref, nu_ref = reference_rk4(veh, eta0, nu0, tau, vc, dt, nsub, vcd)
+        eta, nu, eta_dot, code = kernel_step(veh, eta0[None], nu0[None], tau[None], vc[None], dt, nsub, vcd=vcd[None])
         assert code[0] == 0
-        scale = dt * nsub * force_scale(veh, eta0, nu0, tau, vc).max()
+        scale = dt * nsub * force_scale(veh, eta0, nu0, tau, vc, vcd).max()
         np.testing.assert_allclose(nu[0], nu_ref, rtol=RTOL, atol=RTOL * (np.abs(nu0).max() + scale))
         np.testing.assert_allclose(eta[0], eta_ref, rtol=RTOL, atol=RTOL * (np.abs(eta0).max() + 1.0))
         # η̇ returned is J(η)ν of the new state

@@ -65,6 +65,11 @@ estimate, τ₂ = 0 as well.
 Table 1 violates Theorem 3's conditions (G17); `theorem3_conditions` computes the margins,
 and the fixed-time bounds are `FixedTimeSurface.convergence_time_bound` (T₁ of Theorem 2)
 and `BiPowerFixedTime.fixed_time_bound` (the reaching law alone).
+
+Nominal model: the current-free inertial model M̂_η η̈ + Ĉ_η η̇ + D̂_η η̇ + ĝ_η = J⁻ᵀτ that
+its paper writes (its drift F); the current and faults are in the lumped disturbance the
+FTESO estimates. Only the true plant uses Fossen's relative-motion model
+(`auvftc.vehicle.model`).
 """
 
 from __future__ import annotations

@@ -37,6 +37,10 @@ replaces sgn(s) by sat(s/Φ) (tanh(s/Φ)) in both switching terms — the seed's
 
 Gains are the paper's Table I (note §5) restricted to the vehicle's active DOFs
 when left at None; each may be a scalar, one value per active DOF, or carry batch dims.
+
+Nominal model: the current-free inertial model M̂_η η̈ + Ĉ_η η̇ + D̂_η η̇ + ĝ_η = J⁻ᵀτ that
+its paper writes; the current is part of the lumped disturbance the MIMO-ESO estimates. Only
+the true plant uses Fossen's relative-motion model (`auvftc.vehicle.model`).
 """
 
 from __future__ import annotations

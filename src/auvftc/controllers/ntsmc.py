@@ -71,6 +71,11 @@ Reconstructions and departures, labelled as in note 002:
 
 Parameters are the paper's Table 1 (note §13) by default. Per-DOF parameters are scalars,
 n values, or carry batch dims (..., n).
+
+Nominal model: the current-free inertial model of its paper, M̂_η η̈ + Ĉ_η η̇ + D̂_η η̇ +
+ĝ_η = J⁻ᵀτ, with Ĉ_η, D̂_η evaluated at η̇ (not at the relative velocity); the current, the
+uncertainty and the faults are left to the adaptive bounds. Only the true plant uses
+Fossen's relative-motion model (`auvftc.vehicle.model`).
 """
 
 from __future__ import annotations

@@ -13,6 +13,10 @@ the separate restoring compensation.
 The PD structure and gains are not given in seed 003 (reconstruction, note 003 §4.1);
 they are scenario parameters. The integral state is advanced by forward Euler
 once per control period.
+
+Nominal model: with `feedforward`, the current-free inertial model
+M̂_η η̈ + Ĉ_η η̇ + D̂_η η̇ + ĝ_η = J⁻ᵀτ; otherwise at most its restoring term ĝ. Only the true plant uses Fossen's relative-motion model
+(`auvftc.vehicle.model`).
 """
 
 from __future__ import annotations

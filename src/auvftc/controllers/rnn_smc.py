@@ -55,6 +55,10 @@ Diagnostics (logged every period): ``s`` (this package's sign), ``h_hat`` (the �
 step), ``F_hat`` (F̂₁ + Ψ̂), ``F_hat_network`` (F̂₁), ``eta_R`` (active DOFs), ``delta_R`` (the
 saturation correction δ of η_R), ``saturated`` (1 if the command saturated a thruster) and
 the Frobenius norms ``norm_W``, ``norm_alpha``, ``norm_beta``, ``norm_gamma``.
+
+Nominal model: only the nominal inertia M̂_η of the current-free inertial model (the drift,
+current included, is the network's estimate F̂), as its papers write. Only the true plant
+uses Fossen's relative-motion model (`auvftc.vehicle.model`).
 """
 
 from __future__ import annotations

@@ -11,6 +11,10 @@ the same quantities (note §1.4), so they are taken from `VehicleModel.inertial`
 `observers.base.input_gain`, never re-derived here.
 
 See `AdaptiveMIMOESO` for the equations, reconstructions and departures.
+
+Nominal model: the current-free inertial model M̂_η η̈ + Ĉ_η η̇ + D̂_η η̇ + ĝ_η = J⁻ᵀτ that
+its paper writes; the current is part of the extended state. Only the true plant uses
+Fossen's relative-motion model (`auvftc.vehicle.model`).
 """
 
 from __future__ import annotations

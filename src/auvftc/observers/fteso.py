@@ -5,6 +5,10 @@ Continuous Sliding Mode Control for Small Autonomous Underwater Vehicles in the
 TAG Hydrothermal Field ...", J. Mar. Sci. Eng. 10(6):721, 2022 — method note
 ``shared/papers/004-fixed-time-fteso-smc.md`` §1.3, §3 and §5.1. Tags [seed] and
 [recon] below are the note's.
+
+Nominal model: the current-free inertial model (its paper's drift F,
+`nominal_acceleration`); the current is part of the lumped disturbance it estimates. Only
+the true plant uses Fossen's relative-motion model (`auvftc.vehicle.model`).
 """
 
 from __future__ import annotations

@@ -10,6 +10,10 @@ note's reconstructions.
 This module also holds the explicit one-step machinery shared by the two comparison
 observers (`_PoseVelocityObserver`, `_gain_matrix`); they are private to the
 `observers` package.
+
+Nominal model: the controller's F̂ or the current-free inertial model
+(`nominal_acceleration`); the current is part of the lumped term. Only the true plant uses
+Fossen's relative-motion model (`auvftc.vehicle.model`).
 """
 
 from __future__ import annotations

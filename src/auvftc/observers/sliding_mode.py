@@ -65,6 +65,10 @@ Departures common to both (stated):
   measured pose and the estimated velocity (`vehicle.inertial`).
 * Seed 001 only: optional dead zone ``adaptation_deadzone`` on the ϖ̂ law (default 0 = paper):
   with measurement noise |Δ₁| never vanishes and ϖ̂ would grow without bound.
+
+Nominal model: the controller's F̂ or the current-free inertial model
+(`nominal_acceleration`), as their papers write; the current is part of the lumped term.
+Only the true plant uses Fossen's relative-motion model (`auvftc.vehicle.model`).
 """
 
 from __future__ import annotations

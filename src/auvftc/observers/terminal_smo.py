@@ -5,6 +5,10 @@ SMO with "a terminal sliding mode observer" (eq. 50). The printed equation is lo
 form below is the note's reconstruction: the observer of note §3 (eqs. 8, 9, 25, in the
 coordinates of seed 000) with its nonlinear injections replaced by a terminal-sliding
 (fractional power + sign) pair.
+
+Nominal model: the controller's F̂ or the current-free inertial model
+(`nominal_acceleration`); the current is part of the lumped term. Only the true plant uses
+Fossen's relative-motion model (`auvftc.vehicle.model`).
 """
 
 from __future__ import annotations

@@ -2,15 +2,22 @@
 
 This is the performance path of `VehicleModel.kinematics` + `VehicleModel.acceleration`
 (the readable NumPy reference in `vehicle/model.py`); `tests/vehicle/test_kernel.py`
-checks that both agree to round-off on random states. The state derivative is
+checks that both agree to round-off on random states, and `tests/vehicle/test_plant_fossen.py`
+checks both against an independent implementation integrated by `scipy.integrate.solve_ivp`.
+The state derivative is Fossen's relative-motion model (Fossen 2021, *Handbook of Marine
+Craft Hydrodynamics and Motion Control*, 2nd ed., eqs. 2.53, 3.46, 4.6 and 10.138):
 
     η̇ = J(η) ν,
-    ν̇ = M_s⁻¹ [τ + τ_d − C_RB(ν)ν − C_A(ν_r)ν_r − D(ν_r)ν_r − g(η)],  ν_r = ν − [Rᵀ V_c; 0]
+    M_RB ν̇ + M_A ν̇_r + C_RB(ν)ν + C_A(ν_r)ν_r + D(ν_r)ν_r + g(η) = τ + τ_d,
+    ν_r = ν − ν_c,  ν_c = [Rᵀ(Θ) v_c; 0],  ν̇_c = [−S(ω) Rᵀ(Θ) v_c + Rᵀ(Θ) v̇_c; 0],
 
-(DESIGN.md §2; Fossen 2021 eqs. 2.53, 3.46, 4.6, 10.138). M_s⁻¹ is the inverse of the
-active-DOF mass sub-block embedded in a 6×6 zero matrix, so inactive DOFs keep ν̇ = 0.
-τ, τ_d and the inertial current V_c are held constant over one call (zero-order hold
-over the control period, DESIGN.md §1).
+solved for ν̇ as ν̇ = M_s⁻¹ [τ + τ_d − C_RB(ν)ν − C_A(ν_r)ν_r − D(ν_r)ν_r − g(η) + M_A ν̇_c]
+(M = M_RB + M_A). M_s⁻¹ is the inverse of the active-DOF mass sub-block embedded in a 6×6
+zero matrix, so inactive DOFs keep ν̇ = 0. τ + τ_d is held constant over one call
+(zero-order hold over the control period). The inertial current is evaluated at the
+time of each RK4 stage as v_c(t_k + s) = v_c + s v̇_c with v_c and v̇_c given for the
+period (exact for constant and linearly varying currents; a sampled random current is
+passed with v̇_c = 0, i.e. held over the period, its rotational term −S(ω)Rᵀv_c kept).
 """
 
 from __future__ import annotations
@@ -106,7 +113,7 @@ def _coriolis_force(M, x, out):
 
 
 @nb.njit(cache=True)
-def _derivative(eta, nu, tau, vc, M_RB, M_A, M_inv, D_L, D_Q, W, Bf, rg, rb, deta, dnu, nu_r, f):
+def _derivative(eta, nu, tau, vc, vcd, M_RB, M_A, M_inv, D_L, D_Q, W, Bf, rg, rb, deta, dnu, nu_r, f):
     phi, theta, psi = eta[3], eta[4], eta[5]
     cf, sf = np.cos(phi), np.sin(phi)
     ct, st = np.cos(theta), np.sin(theta)
@@ -141,8 +148,15 @@ def _derivative(eta, nu, tau, vc, M_RB, M_A, M_inv, D_L, D_Q, W, Bf, rg, rb, det
         f[i] += acc
     # restoring forces g(η) (Fossen eq. 4.6)
     _add_restoring(W, Bf, rg, rb, cf, sf, ct, st, f)
+    # current acceleration in the body frame: ν̇_c = [Rᵀv_c × ω + Rᵀ v̇_c; 0] (−S(ω)x = x × ω)
+    cu = nu_r[0] - u
+    cv = nu_r[1] - v
+    cw = nu_r[2] - w  # −Rᵀv_c
+    ac0 = q * cw - r * cv + (R00 * vcd[0] + R10 * vcd[1] + R20 * vcd[2])
+    ac1 = r * cu - p * cw + (R01 * vcd[0] + R11 * vcd[1] + R21 * vcd[2])
+    ac2 = p * cv - q * cu + (R02 * vcd[0] + R12 * vcd[1] + R22 * vcd[2])
     for i in range(6):
-        f[i] = tau[i] - f[i]
+        f[i] = tau[i] - f[i] + M_A[i, 0] * ac0 + M_A[i, 1] * ac1 + M_A[i, 2] * ac2
     for i in range(6):
         acc = 0.0
         for j in range(6):
@@ -166,10 +180,12 @@ def _kinematics(e, n, out):
 
 
 @nb.njit(cache=True)
-def rk4_steps(eta, nu, tau, vc, dt, nsub, limits, eta_dot, code, M_RB, M_A, M_inv, D_L, D_Q, W, Bf, rg, rb):
+def rk4_steps(eta, nu, tau, vc, vcd, dt, nsub, limits, eta_dot, code, M_RB, M_A, M_inv, D_L, D_Q, W, Bf, rg, rb):
     """Advance (η, ν) of shape (B, 6) by `nsub` RK4 steps of `dt`, in place.
 
-    tau (B, 6) is τ + τ_d and vc (B, 3) the inertial current, both held constant.
+    tau (B, 6) is τ + τ_d, held constant; vc (B, 3) and vcd (B, 3) are the inertial current
+    v_c (m/s) and its rate v̇_c (m/s²) at the start of the call, the current at a stage
+    time t_k + s being v_c + s v̇_c.
     Rows with code[b] != 0 on entry are frozen (not integrated). On exit eta_dot (B, 6)
     holds η̇ = J(η)ν of the new state and code[b] the first violated bound of
     limits = [max_speed, max_rate, max_position, max_pitch] (codes 1 non-finite,
@@ -191,6 +207,7 @@ def rk4_steps(eta, nu, tau, vc, dt, nsub, limits, eta_dot, code, M_RB, M_A, M_in
     n0 = np.empty(6)
     nu_r = np.empty(6)
     f = np.empty(6)
+    vs = np.empty(3)
     h2 = 0.5 * dt
     h6 = dt / 6.0
     for b in range(nb_):
@@ -201,21 +218,29 @@ def rk4_steps(eta, nu, tau, vc, dt, nsub, limits, eta_dot, code, M_RB, M_A, M_in
         for i in range(6):
             e0[i] = e[i]
             n0[i] = n[i]
-        args = (tau[b], vc[b], M_RB[b], M_A[b], M_inv[b], D_L[b], D_Q[b], W[b], Bf[b], rg[b], rb[b])
-        for _ in range(nsub):
-            _derivative(e, n, *args, k1e, k1n, nu_r, f)
+        vcb, vcdb, taub = vc[b], vcd[b], tau[b]
+        args = (M_RB[b], M_A[b], M_inv[b], D_L[b], D_Q[b], W[b], Bf[b], rg[b], rb[b])
+        for j in range(nsub):
+            s0 = j * dt  # time of this step's start within the call
+            for i in range(3):
+                vs[i] = vcb[i] + s0 * vcdb[i]
+            _derivative(e, n, taub, vs, vcdb, *args, k1e, k1n, nu_r, f)
             for i in range(6):
                 te[i] = e[i] + h2 * k1e[i]
                 tn[i] = n[i] + h2 * k1n[i]
-            _derivative(te, tn, *args, k2e, k2n, nu_r, f)
+            for i in range(3):
+                vs[i] = vcb[i] + (s0 + h2) * vcdb[i]
+            _derivative(te, tn, taub, vs, vcdb, *args, k2e, k2n, nu_r, f)
             for i in range(6):
                 te[i] = e[i] + h2 * k2e[i]
                 tn[i] = n[i] + h2 * k2n[i]
-            _derivative(te, tn, *args, k3e, k3n, nu_r, f)
+            _derivative(te, tn, taub, vs, vcdb, *args, k3e, k3n, nu_r, f)
             for i in range(6):
                 te[i] = e[i] + dt * k3e[i]
                 tn[i] = n[i] + dt * k3n[i]
-            _derivative(te, tn, *args, k4e, k4n, nu_r, f)
+            for i in range(3):
+                vs[i] = vcb[i] + (s0 + dt) * vcdb[i]
+            _derivative(te, tn, taub, vs, vcdb, *args, k4e, k4n, nu_r, f)
             for i in range(6):
                 e[i] += h6 * (k1e[i] + 2.0 * k2e[i] + 2.0 * k3e[i] + k4e[i])
                 n[i] += h6 * (k1n[i] + 2.0 * k2n[i] + 2.0 * k3n[i] + k4n[i])

@@ -1,12 +1,18 @@
 """6-DOF vehicle model: mass, Coriolis, damping, restoring; body- and inertial-frame dynamics.
 
-Body-frame kinetics with an irrotational ocean current ν_c (Fossen 2021, eq. 10.138
-in the form used by all five studies, e.g. seed 000 eq. 1b, seed 002 eq. 1):
+Body-frame kinetics of the true plant with an irrotational ocean current: Fossen's
+relative-motion model (Fossen 2021, *Handbook of Marine Craft Hydrodynamics and Motion
+Control*, 2nd ed., eq. 10.138 in 6 DOF):
 
-    M ν̇ + C_RB(ν) ν + C_A(ν_r) ν_r + D(ν_r) ν_r + g(η) = τ + τ_d,   ν_r = ν − ν_c
+    M_RB ν̇ + M_A ν̇_r + C_RB(ν) ν + C_A(ν_r) ν_r + D(ν_r) ν_r + g(η) = τ + τ_d,
+    ν_r = ν − ν_c,   ν_c = [Rᵀ(Θ) v_c; 0],   ν̇_c = [−S(ω) Rᵀ(Θ) v_c + Rᵀ(Θ) v̇_c; 0],
 
-with M = M_RB + M_A, C(·) from `coriolis_from_mass` (Fossen eq. 3.46 / 6.43),
-D(ν_r) = D_L + diag(D_Q ∘ |ν_r|) and g(η) from `restoring_forces` (Fossen eq. 4.6).
+with v_c the inertial (NED) current velocity, C(·) from `coriolis_from_mass` (Fossen eq.
+3.46 / 6.43), D(ν_r) = D_L + diag(D_Q ∘ |ν_r|) and g(η) from `restoring_forces` (Fossen
+eq. 4.6). With M = M_RB + M_A it reads M ν̇ = τ + τ_d − C_RB(ν)ν − C_A(ν_r)ν_r −
+D(ν_r)ν_r − g(η) + M_A ν̇_c. Without a current (ν_c = 0) it is the usual
+M ν̇ + C(ν)ν + D(ν)ν + g(η) = τ + τ_d, which is the nominal model the controllers and
+observers of the five studies write (each method's docstring says which form it uses).
 
 Inertial-frame model (Fossen eq. 7.190–7.192, DESIGN.md §2):
 
@@ -285,10 +291,12 @@ class VehicleModel:
         return restoring_forces(self.W, self.B, self.r_g, self.r_b, eta)
 
     # --------------------------------------------------------------- dynamics
-    def acceleration(self, eta, nu, tau, nu_c=0.0, tau_d=0.0) -> np.ndarray:
-        """ν̇ from the body-frame kinetics above; ν_c is the body-frame current velocity.
+    def acceleration(self, eta, nu, tau, nu_c=0.0, tau_d=0.0, nu_c_dot=0.0) -> np.ndarray:
+        """ν̇ from the relative-motion kinetics above (m/s², rad/s²).
 
-        All arguments (..., 6) (ν_c, τ_d may be scalars 0). Inactive DOFs get ν̇ = 0.
+        ν_c is the body-frame current velocity [Rᵀv_c; 0] (`current_body`) and ν̇_c its
+        time derivative (`current_body_rate`); the added mass acts on ν̇_r = ν̇ − ν̇_c.
+        All arguments (..., 6) (ν_c, τ_d, ν̇_c may be scalars 0). Inactive DOFs get ν̇ = 0.
         """
         nu = np.asarray(nu, dtype=float)
         nu_r = nu - nu_c
@@ -298,6 +306,7 @@ class VehicleModel:
             - self.coriolis(nu, nu_r)
             - _mv(self.damping(nu_r), nu_r)
             - self.restoring(eta)
+            + _mv(self.M_A, np.broadcast_to(np.asarray(nu_c_dot, dtype=float), np.shape(nu)))
         )
         return _mv(self.M_inv, rhs)
 
@@ -389,3 +398,15 @@ class VehicleModel:
         """Body-frame current ν_c = [Rᵀ(Θ) V_c; 0] for an inertial current velocity V_c (..., 3)."""
         v = np.einsum("...ji,...j->...i", rotation(eta), np.asarray(v_c, dtype=float))
         return np.concatenate([v, np.zeros_like(v)], axis=-1)
+
+    def current_body_rate(self, eta: np.ndarray, nu: np.ndarray, v_c: np.ndarray, v_c_dot=0.0) -> np.ndarray:
+        """ν̇_c = [−S(ω) Rᵀ(Θ) v_c + Rᵀ(Θ) v̇_c; 0] (..., 6), ω = ν[3:] (Fossen 2021, eq. 10.138).
+
+        The time derivative of `current_body` along the motion: d/dt Rᵀ = −S(ω) Rᵀ.
+        v_c (m/s) and v̇_c (m/s²) are inertial, (..., 3).
+        """
+        Rt = np.swapaxes(rotation(eta), -1, -2)
+        v_b = _mv(Rt, np.asarray(v_c, dtype=float))
+        omega = np.asarray(nu, dtype=float)[..., 3:]
+        a = -np.cross(omega, v_b) + _mv(Rt, np.broadcast_to(np.asarray(v_c_dot, dtype=float), v_b.shape))
+        return np.concatenate([a, np.zeros_like(a)], axis=-1)
