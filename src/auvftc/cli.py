@@ -371,15 +371,47 @@ def list_vehicles_cmd():
 
 
 @list_app.command("components")
-def list_components_cmd():
-    """Component types a scenario may name, by kind."""
-    from .scenario.registry import REGISTRIES
+def list_components_cmd(
+    select: Optional[str] = typer.Argument(None, help="a kind (e.g. controller) or kind.type (e.g. controller.ntsmc)"),
+    params: bool = typer.Option(False, "--params", help="every parameter: type, default, unit, per-run, description"),
+):
+    """Component types a scenario may name, by kind (built-in and from installed plug-ins)."""
+    from rich.markup import escape
 
-    table = Table("kind", "type", "summary")
+    from .scenario.registry import PLUGIN_ERRORS, PLUGIN_VEHICLES, REGISTRIES, REQUIRED
+
+    kind_sel, _, type_sel = (select or "").partition(".")
+    if kind_sel and kind_sel not in REGISTRIES:
+        _fail(f"unknown component kind {kind_sel!r}; kinds: {', '.join(sorted(REGISTRIES))}")
+    if type_sel and type_sel not in REGISTRIES[kind_sel]:
+        _fail(f"unknown {kind_sel} type {type_sel!r}; choose one of: {', '.join(REGISTRIES[kind_sel].names())}")
+    table = Table("kind", "type", "from", "summary")
     for kind, reg in sorted(REGISTRIES.items()):
+        if kind_sel and kind != kind_sel:
+            continue
         for name in reg.names():
-            table.add_row(kind, name, reg.entry(name).summary)
-    console.print(table)
+            if type_sel and name != type_sel:
+                continue
+            entry = reg.entry(name)
+            if not params:
+                table.add_row(kind, name, entry.origin, escape(entry.summary))
+                continue
+            sub = Table(title=escape(f"{kind} {name} ({entry.origin}): {entry.summary}"), title_justify="left")
+            for col, kw in (("parameter", {"no_wrap": True}), ("type", {}), ("default", {}), ("unit", {"no_wrap": True}),
+                            ("per run", {"no_wrap": True}), ("description", {"ratio": 1})):
+                sub.add_column(col, **kw)
+            for p in entry.param_info():
+                default = "(required)" if p.default is REQUIRED else repr(p.default)
+                sub.add_row(*(escape(x) for x in (p.name, p.type, default, p.unit, "yes" if p.per_run else "no", p.doc)))
+            console.print(sub)
+    if params:
+        table = None
+    if table is not None:
+        console.print(table)
+    if PLUGIN_VEHICLES and not select:
+        console.print("vehicles from plug-ins: " + ", ".join(f"{k} ({d})" for k, (_, d) in sorted(PLUGIN_VEHICLES.items())))
+    for key, why in sorted(PLUGIN_ERRORS.items()):
+        err_console.print(f"[yellow]plug-in not registered:[/yellow] {why}", highlight=False, soft_wrap=True)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -144,9 +144,12 @@ def set_path(data: dict, path: tuple, value) -> None:
 
 
 def _merge(a: dict, b: dict) -> dict:
+    """`a` overridden by `b`, key by key; a component whose ``type`` changes is replaced whole."""
     out = copy.deepcopy(a)
     for k, v in b.items():
-        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else copy.deepcopy(v)
+        old = out.get(k)
+        same_kind = isinstance(v, dict) and isinstance(old, dict) and v.get("type", old.get("type")) == old.get("type")
+        out[k] = _merge(old, v) if same_kind else copy.deepcopy(v)
     return out
 
 

@@ -17,7 +17,7 @@ from ..environment import Environment
 from ..sensors import CHANNELS, SensorSuite
 from ..simulation import Actuators, DivergenceLimits, Result, Timing, run_loop
 from ..vehicle import DOF_NAMES, VehicleModel, load_vehicle
-from .registry import REGISTRIES
+from .registry import PLUGIN_ERRORS, REGISTRIES
 from .yamlio import ScenarioError, parse_path
 
 __all__ = ["Built", "build", "pydantic_error"]
@@ -141,6 +141,9 @@ def _construct(scenario, kind: str, spec, path: tuple, **inject):
     try:
         entry = reg.entry(name)
     except KeyError:
+        why = PLUGIN_ERRORS.get(f"{kind}.{name}")
+        if why:  # an installed plug-in claims this name but could not be registered
+            raise scenario.error(f"{kind.replace('_', ' ')} type {name!r} is not available: {why}", path + ("type",)) from None
         raise scenario.error(f"unknown {kind.replace('_', ' ')} type {name!r}; choose one of: {', '.join(reg.names())}", path + ("type",)) from None
     try:
         kwargs = reg.validate(name, params)

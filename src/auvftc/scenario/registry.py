@@ -5,20 +5,109 @@ scenario schema for its parameters is derived from that signature (pydantic,
 unknown keys rejected), so a component never needs a second hand-written schema.
 Parameters named in `INJECTED` (the nominal vehicle, the control period, ...) are
 supplied by the builder, never read from the file.
+
+Installed packages add components through the entry-point group ``auvftc.components``
+(`ENTRY_POINT_GROUP`): an entry point named ``<kind>.<name>`` whose value is the class,
+e.g. in the package's ``pyproject.toml``::
+
+    [project.entry-points."auvftc.components"]
+    "controller.my_smc" = "my_package.control:MySMC"
+    "vehicle.my_rov" = "my_package:MY_ROV_YAML"        # a path to a vehicle YAML file
+
+They are loaded when this module is imported, checked against the contract of their kind
+(`CONTRACTS`: the methods the simulation calls), and then usable by name exactly like the
+built-in ones. A plug-in that fails to import, breaks its contract or reuses a taken name
+is not registered; the reason is kept in `PLUGIN_ERRORS` and shown by
+``auvftc list components`` and by any scenario that names it. Scenario files still never
+execute code: only installed, registered names resolve.
 """
 
 from __future__ import annotations
 
 import inspect
+import re
 import typing
 from dataclasses import dataclass
+from importlib import metadata
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, create_model
 
-__all__ = ["Registry", "REGISTRIES", "register", "INJECTED"]
+__all__ = [
+    "Registry", "REGISTRIES", "register", "INJECTED", "ENTRY_POINT_GROUP", "CONTRACTS", "PLUGIN_ERRORS",
+    "PLUGIN_VEHICLES", "ParamInfo", "ContractError", "check_contract", "load_plugins",
+]
 
 INJECTED = {"vehicle", "dt", "rng"}
+ENTRY_POINT_GROUP = "auvftc.components"
+
+#: The methods (and properties) the simulation calls on a component of each kind.
+CONTRACTS: dict[str, tuple[str, ...]] = {
+    "controller": ("reset", "step", "diagnostics"),
+    "observer": ("reset", "update"),
+    "reference": ("__call__",),
+    "thruster_fault": ("reset", "apply", "fault_active"),
+    "sensor_fault": ("reset", "apply", "fault_active"),
+    "current": ("reset", "sample", "rate"),
+    "disturbance": ("reset", "sample"),
+    "filter": ("reset", "__call__"),
+}
+
+#: Entry points that could not be registered: entry-point name -> one-line reason.
+PLUGIN_ERRORS: dict[str, str] = {}
+#: Vehicles from plug-ins: name -> (path of the vehicle YAML file, distribution name).
+PLUGIN_VEHICLES: dict[str, tuple[str, str]] = {}
+
+
+class ContractError(TypeError):
+    """A component class lacks a piece of the contract of its kind."""
+
+
+def check_contract(kind: str, cls) -> None:
+    """Raise `ContractError` naming the class and the missing methods if `cls` breaks its kind's contract."""
+    need = CONTRACTS.get(kind, ())
+    missing = [m for m in need if not callable(getattr(cls, m, None)) and not isinstance(getattr(cls, m, None), property)]
+    if missing:
+        name = getattr(cls, "__qualname__", repr(cls))
+        raise ContractError(f"{kind} {name} does not meet the {kind} contract: missing {', '.join(missing)}")
+
+
+@dataclass(frozen=True)
+class ParamInfo:
+    """One constructor parameter as a scenario sees it."""
+
+    name: str
+    type: str
+    default: Any  # `REQUIRED` when the scenario must give it
+    unit: str
+    per_run: bool  # may differ between the runs of one batch (a campaign may randomise it)
+    doc: str
+
+
+REQUIRED = object()
+
+# units as docstrings write them in parentheses, e.g. "(m/s)", "(N m)", "(rad)", "(1/s)"
+_UNIT = re.compile(r"\(([^()]*?(?:\b(?:m|s|rad|N|kg|Hz|deg|W)\b|°|m/s|1/s)[^()]*?)\)")
+
+
+def _param_docs(cls) -> dict[str, str]:
+    """Parameter descriptions from a numpydoc ``Parameters`` section: name -> text."""
+    doc = inspect.getdoc(cls) or ""
+    m = re.search(r"^Parameters\n-+\n(.*?)(?:^\S.*\n-+\n|\Z)", doc, re.S | re.M)
+    if not m:
+        return {}
+    out: dict[str, str] = {}
+    current: list[str] = []
+    for line in m.group(1).splitlines():
+        if line and not line.startswith(" "):
+            names = line.split(":")[0]
+            current = [n.strip() for n in names.split(",") if n.strip()]
+            for n in current:
+                out[n] = ""
+        elif line.strip():
+            for n in current:
+                out[n] = (out[n] + " " + line.strip()).strip()
+    return out
 
 
 @dataclass
@@ -27,6 +116,25 @@ class Entry:
     cls: type
     params: type[BaseModel]
     summary: str
+    origin: str = "auvftc"  # the distribution that registered it
+
+    def param_info(self) -> list[ParamInfo]:
+        """Every scenario parameter: type, default, unit (from the docstring), per-run, description."""
+        docs = _param_docs(self.cls)
+        fixed = set(getattr(self.cls, "batch_fixed", ()))
+        out = []
+        for pname, field in self.params.model_fields.items():
+            ann = field.annotation
+            tname = getattr(ann, "__name__", None) if isinstance(ann, type) else None
+            tname = tname or str(ann).replace("typing.", "")
+            text = docs.get(pname, "")
+            unit = _UNIT.search(text)
+            # numbers (and arrays of them) may differ per run; structure (strings, flags, ints) may not
+            per_run = pname not in fixed and bool(re.search(r"float|ndarray|list\[float|Sequence\[float", tname))
+            default = REQUIRED if field.is_required() else field.default
+            first = re.split(r"(?<=\.)\s", text, maxsplit=1)[0] if text else ""
+            out.append(ParamInfo(pname, tname, default, unit.group(1) if unit else "", per_run, first))
+        return out
 
 
 class Registry:
@@ -36,7 +144,7 @@ class Registry:
         self.kind = kind
         self._entries: dict[str, Entry] = {}
 
-    def add(self, name: str, cls) -> None:
+    def add(self, name: str, cls, origin: str = "auvftc") -> None:
         """Register a class (schema from ``__init__``) or a factory function (from its signature)."""
         fn = cls.__init__ if isinstance(cls, type) else cls
         sig = inspect.signature(fn)
@@ -51,7 +159,7 @@ class Registry:
             f"{name}_{self.kind}_params", __config__=ConfigDict(extra="forbid", arbitrary_types_allowed=True), **fields
         )
         doc = (inspect.getdoc(cls) or "").strip().splitlines()
-        self._entries[name] = Entry(name, cls, model, doc[0] if doc else "")
+        self._entries[name] = Entry(name, cls, model, doc[0] if doc else "", origin)
 
     def names(self) -> list[str]:
         return sorted(self._entries)
@@ -60,6 +168,9 @@ class Registry:
         if name not in self._entries:
             raise KeyError(name)
         return self._entries[name]
+
+    def __contains__(self, name: str) -> bool:
+        return name in self._entries
 
     def validate(self, name: str, params: dict[str, Any]) -> dict[str, Any]:
         """Validated constructor keyword arguments; raises `ValidationError` (pydantic)."""
@@ -145,4 +256,48 @@ def _populate() -> None:
             register(kind, name)(cls)
 
 
+def _distribution(ep) -> str:
+    dist = getattr(ep, "dist", None)
+    return getattr(dist, "name", None) or ep.value.split(":")[0].split(".")[0]
+
+
+def load_plugins(entry_points=None) -> None:
+    """Register the components of installed packages (entry-point group `ENTRY_POINT_GROUP`).
+
+    `entry_points` (for tests) replaces the installed ones. Each failure is recorded in
+    `PLUGIN_ERRORS` under the entry point's name; the others still register.
+    """
+    from pathlib import Path
+
+    eps = metadata.entry_points(group=ENTRY_POINT_GROUP) if entry_points is None else entry_points
+    for ep in eps:
+        kind, _, name = ep.name.partition(".")
+        where = f"entry point {ep.name!r} ({ep.value})"
+        if not name or (kind not in REGISTRIES and kind != "vehicle"):
+            kinds = ", ".join(sorted([*REGISTRIES, "vehicle"]))
+            PLUGIN_ERRORS[ep.name] = f"{where}: the name must be <kind>.<name> with kind one of {kinds}"
+            continue
+        if (kind == "vehicle" and name in PLUGIN_VEHICLES) or (kind != "vehicle" and name in REGISTRIES[kind]):
+            PLUGIN_ERRORS[ep.name] = f"{where}: {kind} {name!r} is already registered"
+            continue
+        try:
+            obj = ep.load()
+        except Exception as exc:  # a broken plug-in must not break the toolkit
+            PLUGIN_ERRORS[ep.name] = f"{where}: cannot be loaded: {type(exc).__name__}: {exc}"
+            continue
+        if kind == "vehicle":
+            path = Path(str(obj))
+            if not path.is_file():
+                PLUGIN_ERRORS[ep.name] = f"{where}: must name the path of a vehicle YAML file, got {obj!r}"
+                continue
+            PLUGIN_VEHICLES[name] = (str(path), _distribution(ep))
+            continue
+        try:
+            check_contract(kind, obj)
+            REGISTRIES[kind].add(name, obj, origin=_distribution(ep))
+        except Exception as exc:
+            PLUGIN_ERRORS[ep.name] = f"{where}: {exc}"
+
+
 _populate()
+load_plugins()

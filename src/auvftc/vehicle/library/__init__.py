@@ -203,9 +203,18 @@ def load_vehicle(name: str) -> VehicleModel:
         text, where = path.read_text(), str(path)
     else:
         res = _library_dir() / f"{name}.yaml"
-        if not res.is_file():
-            raise ValueError(f"unknown vehicle {name!r}; bundled vehicles: {', '.join(list_vehicles())}")
-        text, where = res.read_text(), f"vehicle library {name}.yaml"
+        if res.is_file():
+            text, where = res.read_text(), f"vehicle library {name}.yaml"
+        else:
+            from ...scenario.registry import PLUGIN_ERRORS, PLUGIN_VEHICLES  # vehicles of installed plug-ins
+
+            if name not in PLUGIN_VEHICLES:
+                why = PLUGIN_ERRORS.get(f"vehicle.{name}")
+                if why:
+                    raise ValueError(f"vehicle {name!r} is not available: {why}")
+                raise ValueError(f"unknown vehicle {name!r}; bundled vehicles: {', '.join(list_vehicles())}")
+            file, dist = PLUGIN_VEHICLES[name]
+            text, where = Path(file).read_text(), f"vehicle {name!r} of plug-in {dist} ({file})"
     return _vehicle_from_text(text, where)
 
 
