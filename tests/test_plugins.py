@@ -147,8 +147,21 @@ def plugin_module(tmp_path, monkeypatch):
 
             class Fine(NoStep):
                 '''A controller meeting the contract.'''
+                context = ("vehicle",)
                 def step(self, t, feedback, ref):
                     return None
+
+            class Undeclared(Fine):
+                '''Takes the vehicle without declaring it.'''
+                context = ()
+
+            class BadObserver:
+                '''An observer declaring an impossible measurement.'''
+                measures = "sonar"
+                def reset(self, t0, y0): pass
+                def update(self, t, y, u): pass
+                @property
+                def diagnostics(self): return {}
             """
         )
     )
@@ -157,7 +170,7 @@ def plugin_module(tmp_path, monkeypatch):
     for name in ("fake_fine",):
         REGISTRIES["controller"]._entries.pop(name, None)
     for key in list(PLUGIN_ERRORS):
-        if key.startswith(("controller.fake", "controller.pd", "widget.", "controller.broken", "vehicle.fake")):
+        if key.startswith(("controller.fake", "controller.pd", "widget.", "controller.broken", "vehicle.fake", "observer.fake")):
             PLUGIN_ERRORS.pop(key)
     registry.PLUGIN_VEHICLES.pop("fake_rov", None)
 
@@ -178,6 +191,8 @@ def test_contract_violation_is_refused_naming_class_and_piece(plugin_module):
         _ep("widget.fake", "fake_plugin:Fine"),
         _ep("controller.broken", "no_such_module_xyz:Thing"),
         _ep("vehicle.fake_rov", "fake_plugin:Fine"),
+        _ep("controller.fake_undeclared", "fake_plugin:Undeclared"),
+        _ep("observer.fake_bad", "fake_plugin:BadObserver"),
     ])
     assert "fake_fine" in REGISTRIES["controller"]
     assert "fake_nostep" not in REGISTRIES["controller"]
@@ -187,6 +202,9 @@ def test_contract_violation_is_refused_naming_class_and_piece(plugin_module):
     assert "kind one of" in PLUGIN_ERRORS["widget.fake"]
     assert "ModuleNotFoundError" in PLUGIN_ERRORS["controller.broken"]
     assert "vehicle YAML file" in PLUGIN_ERRORS["vehicle.fake_rov"]
+    assert "required parameter 'vehicle' is a build-context name" in PLUGIN_ERRORS["controller.fake_undeclared"]
+    assert "measures must be one of 'pose', 'state', got 'sonar'" in PLUGIN_ERRORS["observer.fake_bad"]
+    assert REGISTRIES["controller"].entry("fake_fine").context == ("vehicle",)
 
 
 def test_scenario_naming_a_refused_plugin_says_why(plugin_module, tmp_path):

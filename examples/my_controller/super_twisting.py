@@ -25,6 +25,8 @@ class SuperTwistingSMC:
         Integral gain of the switching term (m/s³ for positions).
     """
 
+    context = ("vehicle", "dt")  # the builder passes the nominal model and the control period
+
     def __init__(self, vehicle, dt: float, lam: float | list[float] = 1.0,
                  k1: float | list[float] = 1.0, k2: float | list[float] = 0.1):
         self.vehicle, self.dt = vehicle, float(dt)

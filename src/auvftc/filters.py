@@ -1105,6 +1105,8 @@ class FirstOrderLowPass(_ChannelFilter):
         Channels to filter (module docstring). Default None (all columns).
     """
 
+    context = ("dt",)  # build context (auvftc.contracts)
+
     def __init__(
         self,
         time_constant: float | np.ndarray,

@@ -19,7 +19,6 @@ time and the reason, and its `valid` mask ends at its last good sample.
 
 from __future__ import annotations
 
-import inspect
 import math
 import time as _time
 from dataclasses import dataclass, field
@@ -29,6 +28,7 @@ from typing import Any, Callable, NamedTuple, Protocol
 import numpy as np
 
 from .actuators import ThrusterConfig
+from .contracts import declared
 from .rotations import body_to_inertial, jacobian_inverse
 from .vehicle.kernel import plant_params, rk4_steps
 from .vehicle.model import DOF_NAMES, VehicleModel
@@ -411,7 +411,7 @@ def run_loop(
         if k == 0:
             observer.reset(t, y_obs)
         if passes_lumped:
-            est = observer.update(t, y_obs, u_prev, lumped=getattr(controller, "lumped_estimate", None))
+            est = observer.update(t, y_obs, u_prev, lumped=controller.lumped_estimate if controller_lumped else None)
         else:
             est = observer.update(t, y_obs, u_prev)
         for name, val in (("eta", est.eta), ("eta_dot", est.eta_dot), ("disturbance", est.disturbance), ("output_error", est.output_error)):
@@ -426,11 +426,12 @@ def run_loop(
         nu_hat = np.einsum("...ij,...j->...i", jacobian_inverse(eta_m), est.eta_dot)
         return Feedback(eta_m, nu_hat, np.asarray(est.eta_dot).copy(), est.disturbance, est)
 
-    # observers that measure the whole state (y = [η, ν], e.g. seed 004's FTESO) declare
-    # measures = "state"; those whose update() takes `lumped` get the controller's
-    # current lumped-dynamics estimate (`controller.lumped_estimate`, seeds 000/001)
-    observes_state = observer is not None and getattr(observer, "measures", "pose") == "state"
-    passes_lumped = observer is not None and "lumped" in inspect.signature(observer.update).parameters
+    # what the observer and the controller declare (auvftc.contracts): y = [η, ν] for observers
+    # that measure the whole state (e.g. seed 004's FTESO); the controller's lumped-dynamics
+    # estimate for observers that use it (seeds 000/001)
+    observes_state = observer is not None and declared("observer", observer, "measures") == "state"
+    passes_lumped = observer is not None and declared("observer", observer, "uses_controller_estimate")
+    controller_lumped = declared("controller", controller, "provides_lumped_estimate")
 
     active_mask = np.zeros(6, dtype=bool)
     active_mask[list(dofs)] = True

@@ -221,7 +221,7 @@ def _case_set_point_gauss_markov_plume(tmp_path):
     d["environment"] = {
         "current": {"type": "gauss_markov", "mu": 3.0, "w_mean": -0.8, "w_variance": 0.5, "alpha": 0.7, "beta": 0.5,
                     "direction_sigma": 0.1, "direction_tau": 10.0},
-        "disturbances": [{"type": "plume", "force": 20.0}],
+        "disturbances": [{"type": "plume", "force": 10.0}],
     }
     per_run = {
         "reference.eta": lambda i: [206.0 + 0.1 * i, 16.0, 57.5, 0.0, 0.02 * i, 0.3],
@@ -236,7 +236,7 @@ def _case_set_point_gauss_markov_plume(tmp_path):
         "environment.current.v_max": lambda i: 0.02 * i,
         "environment.current.direction_sigma": lambda i: 0.05 * i,
         "environment.current.direction_tau": lambda i: 5.0 + i,
-        "environment.disturbances.0.force": lambda i: 10.0 + 5 * i,
+        "environment.disturbances.0.force": lambda i: 5.0 + 2 * i,  # N; stronger plumes tip the PID-held BlueROV2 past 85° pitch
         "environment.disturbances.0.diameter": lambda i: 20.0 + 2 * i,
         "environment.disturbances.0.x_c": lambda i: 210.0 + i,
         "environment.disturbances.0.y_c": lambda i: 19.0 - i,

@@ -239,6 +239,8 @@ class FixedTimeFTSMC:
         Thruster weights of the allocation (None: Moore–Penrose, = I for B = I).
     """
 
+    context = ("vehicle", "dt")  # build context (auvftc.contracts)
+
     #: merged-batch scalars (scenario.batch) that act on one number per run (‖s‖, ‖ξ‖, ‖Δτ‖, â) are
     #: (B,) arrays; the ADS exponents, used on ξ (B, n) too, are also kept as (B, 1) columns
     batch_ranks = {name: 0 for name in ("lambda_1", "lambda_2", "varpi", "mu_1", "mu_2", "k_A", "a_hat_0", "epsilon_2")}

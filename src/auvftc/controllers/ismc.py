@@ -97,6 +97,8 @@ class ESOIntegralSMC:
         Thruster weights of the allocation (None: Moore–Penrose, = L⁻¹ for seed 003).
     """
 
+    context = ("vehicle", "dt")  # build context (auvftc.contracts)
+
     #: merged-batch scalars (scenario.batch) of the adaptive gain ρ̂₁ (one number per run) are (B,) arrays
     batch_ranks = {"gamma_1": 0, "rho_1_0": 0, "lambda_max_K_d": 0}
 

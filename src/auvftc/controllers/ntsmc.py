@@ -168,6 +168,8 @@ class AdaptiveNTSMC:
         Thruster weights of the allocation (None: Moore–Penrose B⁺, the paper's).
     """
 
+    context = ("vehicle", "dt")  # build context (auvftc.contracts)
+
     #: merged-batch scalars (scenario.batch) broadcast against per-run DOF vectors (B, n), except
     #: those acting on the bounds ρ̂ (B, 5, n)
     batch_ranks = {"rho_init": 2, "leakage": 2}

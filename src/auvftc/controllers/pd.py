@@ -33,6 +33,8 @@ __all__ = ["PDController"]
 class PDController:
     """PD/PID baseline. Gains are scalars or one value per active DOF (may carry batch dims)."""
 
+    context = ("vehicle", "dt")  # build context (auvftc.contracts)
+
     def __init__(
         self,
         vehicle: VehicleModel,

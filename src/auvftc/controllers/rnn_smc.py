@@ -178,6 +178,9 @@ class _ReferenceStates:
 class _RNNSMC:
     """Shared machinery of the two controllers (see the module docstring)."""
 
+    context = ("vehicle", "dt")  # build context (auvftc.contracts)
+    provides_lumped_estimate = True  # `lumped_estimate` feeds the 000/001 observers
+
     _law = None  # "000" | "001"
     #: the learning rates of a merged batch (scenario.batch) are (B,) arrays, one scalar rate per run
     batch_ranks = {"rates": 0}

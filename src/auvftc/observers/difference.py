@@ -21,6 +21,8 @@ __all__ = ["BackwardDifference"]
 class BackwardDifference:
     """η̇̂ from the backward difference of the measured pose (note 003 §4.1, R15)."""
 
+    context = ("vehicle", "dt")  # build context (auvftc.contracts)
+
     disturbance_kind = None
 
     def __init__(self, vehicle: VehicleModel, dt: float):

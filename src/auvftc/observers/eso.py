@@ -245,6 +245,8 @@ class AdaptiveMIMOESO:
     `diagnostics`: ρ̂2 (...) and ‖Ỹ‖ (...) at the last update.
     """
 
+    context = ("vehicle", "dt")  # build context (auvftc.contracts)
+
     disturbance_kind = "lumped_acceleration"
     #: merged-batch scalars (scenario.batch) are (B,) arrays, like the gains' batch dims (one γ2, c1,
     #: δ, σ, d0 per run, acting on ‖Ỹ‖ and ρ̂2 of shape (B,))

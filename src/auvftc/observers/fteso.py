@@ -97,6 +97,8 @@ def _positive(name: str, value, *, strict: bool = True) -> np.ndarray:
 
 
 class AdaptiveFiniteTimeESO:
+
+    context = ("vehicle", "dt")  # build context (auvftc.contracts)
     r"""Adaptive finite-time ESO of seed 004 (eqs. 21–28), per active DOF, one adaptive gain R.
 
     Model (eq. 20, [seed]; the dot on J and the hat on M restored by the note, §1.3)::

@@ -123,6 +123,9 @@ class _PoseVelocityObserver:
     the interval (forward Euler; u is the command held over [t_last, t]).
     """
 
+    context = ("vehicle", "dt")  # build context (auvftc.contracts)
+    uses_controller_estimate = True  # update(..., lumped=F̂ of the controller, or None)
+
     disturbance_kind: str | None = None
 
     def _setup(self, vehicle: VehicleModel, dt: float, drift: str) -> None:

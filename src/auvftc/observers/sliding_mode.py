@@ -163,6 +163,9 @@ def _batch_lmi(T2: np.ndarray, **kw):
 class _PositionObserverBase:
     """Bookkeeping shared by both observers: reset, elapsed time, wrapping, output."""
 
+    context = ("vehicle", "dt")  # build context (auvftc.contracts)
+    uses_controller_estimate = True  # update(..., lumped=F̂ of the controller, or None)
+
     disturbance_kind: str | None = None
     measures = "pose"  # y is the measured pose (..., 6); velocity is what is estimated
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import inspect
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,6 +16,7 @@ from ..environment import Environment
 from ..sensors import CHANNELS, SensorSuite
 from ..simulation import Actuators, DivergenceLimits, Result, Timing, run_loop
 from ..vehicle import DOF_NAMES, VehicleModel, load_vehicle
+from ..contracts import BuildContext, ContractError, check_instance, declared
 from .registry import PLUGIN_ERRORS, REGISTRIES
 from .yamlio import ScenarioError, parse_path
 
@@ -133,8 +133,12 @@ def compute_metrics(res: Result, settings) -> dict[str, Any]:
     return out
 
 
-def _construct(scenario, kind: str, spec, path: tuple, **inject):
-    """Build one registered component from its spec; errors name the key path and line."""
+def _construct(scenario, kind: str, spec, path: tuple, **context):
+    """Build one registered component from its spec; errors name the key path and line.
+
+    `context` holds the `BuildContext` parts this kind of component can have (the nominal
+    vehicle, dt, a random stream); the component receives exactly those its class declares.
+    """
     reg = REGISTRIES[kind]
     name = getattr(spec, "type", None) or kind
     params = spec.params
@@ -149,12 +153,22 @@ def _construct(scenario, kind: str, spec, path: tuple, **inject):
         kwargs = reg.validate(name, params)
     except ValidationError as exc:
         raise pydantic_error(exc, scenario, path) from None
-    accepted = inspect.signature(entry.cls).parameters
-    inject = {k: v for k, v in inject.items() if k in accepted}
+    ctx = BuildContext(**context)
+    inject = {k: getattr(ctx, k) for k in entry.context}
+    absent = [k for k, v in inject.items() if v is None]
+    if absent:
+        raise scenario.error(f"{kind.replace('_', ' ')} {name!r} declares the build context {', '.join(absent)}, "
+                             f"which a {kind.replace('_', ' ')} is not given", path + ("type",))
     try:
-        return entry.cls(**inject, **kwargs)
+        obj = entry.cls(**inject, **kwargs)
     except (ValueError, TypeError) as exc:
         raise _component_error(scenario, exc, path) from None
+    if isinstance(entry.cls, type):
+        try:
+            check_instance(kind, obj)
+        except ContractError as exc:
+            raise scenario.error(str(exc), path + ("type",)) from None
+    return obj
 
 
 def _component_error(scenario, exc: Exception, path: tuple) -> ScenarioError:
@@ -197,12 +211,7 @@ def build(scenario) -> Built:
     plant = nominal
     if m.vehicle.uncertainty is not None:
         plant = _construct(
-            scenario,
-            "uncertainty",
-            m.vehicle.uncertainty,
-            ("vehicle", "uncertainty"),
-            vehicle=nominal,
-            **({"rng": np.random.default_rng(seeds[0])} if m.vehicle.uncertainty.type == "randomized" else {}),
+            scenario, "uncertainty", m.vehicle.uncertainty, ("vehicle", "uncertainty"), vehicle=nominal, rng=np.random.default_rng(seeds[0])
         )
     timing = Timing(m.timing.duration, m.timing.dt_control, m.timing.substeps)
     eta0 = np.array(m.initial.eta, dtype=float)
@@ -297,7 +306,7 @@ def build(scenario) -> Built:
         if sensors is None:
             raise scenario.error("feedback 'observer' needs a sensor suite measuring the pose (sensors.suite)", ("feedback",))
         need = list(nominal.dofs)
-        if getattr(observer, "measures", "pose") == "state":
+        if declared("observer", observer, "measures") == "state":
             need += [6 + i for i in nominal.dofs]
         missing = [CHANNELS[i] for i in need if not sensors.measured[i]]
         if missing:

@@ -3,8 +3,10 @@
 A component is a plain class with explicit, typed constructor parameters. The
 scenario schema for its parameters is derived from that signature (pydantic,
 unknown keys rejected), so a component never needs a second hand-written schema.
-Parameters named in `INJECTED` (the nominal vehicle, the control period, ...) are
-supplied by the builder, never read from the file.
+The constructor parameters a class declares in ``context`` (parts of
+`auvftc.contracts.BuildContext`: the nominal vehicle, the control period, a random
+stream) are supplied by the builder, never read from the file; every class is checked
+against its kind's contract (`auvftc.contracts`) when it is registered.
 
 Installed packages add components through the entry-point group ``auvftc.components``
 (`ENTRY_POINT_GROUP`): an entry point named ``<kind>.<name>`` whose value is the class,
@@ -15,8 +17,7 @@ e.g. in the package's ``pyproject.toml``::
     "vehicle.my_rov" = "my_package:MY_ROV_YAML"        # a path to a vehicle YAML file
 
 They are loaded when this module is imported, checked against the contract of their kind
-(`CONTRACTS`: the methods the simulation calls), and then usable by name exactly like the
-built-in ones. A plug-in that fails to import, breaks its contract or reuses a taken name
+(`auvftc.contracts`), and then usable by name exactly like the built-in ones. A plug-in that fails to import, breaks its contract or reuses a taken name
 is not registered; the reason is kept in `PLUGIN_ERRORS` and shown by
 ``auvftc list components`` and by any scenario that names it. Scenario files still never
 execute code: only installed, registered names resolve.
@@ -33,43 +34,19 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, create_model
 
+from ..contracts import CONTEXT_FIELDS, ContractError, check_contract, context_of
+
 __all__ = [
-    "Registry", "REGISTRIES", "register", "INJECTED", "ENTRY_POINT_GROUP", "CONTRACTS", "PLUGIN_ERRORS",
-    "PLUGIN_VEHICLES", "ParamInfo", "ContractError", "check_contract", "load_plugins",
+    "Registry", "REGISTRIES", "register", "ENTRY_POINT_GROUP", "PLUGIN_ERRORS", "PLUGIN_VEHICLES", "ParamInfo",
+    "load_plugins",
 ]
 
-INJECTED = {"vehicle", "dt", "rng"}
 ENTRY_POINT_GROUP = "auvftc.components"
-
-#: The methods (and properties) the simulation calls on a component of each kind.
-CONTRACTS: dict[str, tuple[str, ...]] = {
-    "controller": ("reset", "step", "diagnostics"),
-    "observer": ("reset", "update"),
-    "reference": ("__call__",),
-    "thruster_fault": ("reset", "apply", "fault_active"),
-    "sensor_fault": ("reset", "apply", "fault_active"),
-    "current": ("reset", "sample", "rate"),
-    "disturbance": ("reset", "sample"),
-    "filter": ("reset", "__call__"),
-}
 
 #: Entry points that could not be registered: entry-point name -> one-line reason.
 PLUGIN_ERRORS: dict[str, str] = {}
 #: Vehicles from plug-ins: name -> (path of the vehicle YAML file, distribution name).
 PLUGIN_VEHICLES: dict[str, tuple[str, str]] = {}
-
-
-class ContractError(TypeError):
-    """A component class lacks a piece of the contract of its kind."""
-
-
-def check_contract(kind: str, cls) -> None:
-    """Raise `ContractError` naming the class and the missing methods if `cls` breaks its kind's contract."""
-    need = CONTRACTS.get(kind, ())
-    missing = [m for m in need if not callable(getattr(cls, m, None)) and not isinstance(getattr(cls, m, None), property)]
-    if missing:
-        name = getattr(cls, "__qualname__", repr(cls))
-        raise ContractError(f"{kind} {name} does not meet the {kind} contract: missing {', '.join(missing)}")
 
 
 @dataclass(frozen=True)
@@ -117,6 +94,7 @@ class Entry:
     params: type[BaseModel]
     summary: str
     origin: str = "auvftc"  # the distribution that registered it
+    context: tuple[str, ...] = ()  # the BuildContext fields passed to the constructor
 
     def param_info(self) -> list[ParamInfo]:
         """Every scenario parameter: type, default, unit (from the docstring), per-run, description."""
@@ -144,22 +122,37 @@ class Registry:
         self.kind = kind
         self._entries: dict[str, Entry] = {}
 
-    def add(self, name: str, cls, origin: str = "auvftc") -> None:
-        """Register a class (schema from ``__init__``) or a factory function (from its signature)."""
+    def add(self, name: str, cls, origin: str = "auvftc", context: tuple[str, ...] | None = None) -> None:
+        """Register a class (schema from ``__init__``) or a factory function (from its signature).
+
+        A class declares its build context in its ``context`` attribute; a factory function
+        gets it here. Raises `ContractError` if the class breaks its kind's contract or a
+        declared context part is not a parameter of the constructor.
+        """
+        if isinstance(cls, type):
+            check_contract(self.kind, cls)
+        ctx = context_of(cls) if context is None else tuple(context)
         fn = cls.__init__ if isinstance(cls, type) else cls
         sig = inspect.signature(fn)
+        absent = [c for c in ctx if c not in sig.parameters]
+        if absent:
+            raise ContractError(f"{self.kind} {getattr(cls, '__qualname__', cls)} declares context {', '.join(absent)} "
+                                "but its constructor has no such parameter")
         hints = typing.get_type_hints(fn)
         fields: dict[str, Any] = {}
         for pname, p in sig.parameters.items():
-            if pname == "self" or pname in INJECTED or p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD):
+            if pname == "self" or pname in ctx or p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD):
                 continue
+            if pname in CONTEXT_FIELDS and p.default is inspect.Parameter.empty:
+                raise ContractError(f"{self.kind} {getattr(cls, '__qualname__', cls)}: required parameter {pname!r} is a "
+                                    f"build-context name; declare it in context = (...) to receive it")
             ann = hints.get(pname, Any)
             fields[pname] = (ann, ... if p.default is inspect.Parameter.empty else p.default)
         model = create_model(
             f"{name}_{self.kind}_params", __config__=ConfigDict(extra="forbid", arbitrary_types_allowed=True), **fields
         )
         doc = (inspect.getdoc(cls) or "").strip().splitlines()
-        self._entries[name] = Entry(name, cls, model, doc[0] if doc else "", origin)
+        self._entries[name] = Entry(name, cls, model, doc[0] if doc else "", origin, ctx)
 
     def names(self) -> list[str]:
         return sorted(self._entries)
@@ -181,11 +174,11 @@ class Registry:
 REGISTRIES: dict[str, Registry] = {}
 
 
-def register(kind: str, name: str):
+def register(kind: str, name: str, context: tuple[str, ...] | None = None):
     """Register a class under `name` for component `kind`: ``register("controller", "pd")(PDController)``."""
 
     def deco(cls):
-        REGISTRIES.setdefault(kind, Registry(kind)).add(name, cls)
+        REGISTRIES.setdefault(kind, Registry(kind)).add(name, cls, context=context)
         return cls
 
     return deco
@@ -250,10 +243,12 @@ def _populate() -> None:
         },
         "uncertainty": {"scaled": uncertainty.scaled, "lumped": uncertainty.lumped, "randomized": uncertainty.randomized},
     }
+    # factory functions state their build context here (classes declare theirs in `context`)
+    function_context = {uncertainty.scaled: ("vehicle",), uncertainty.lumped: ("vehicle",), uncertainty.randomized: ("vehicle", "rng")}
     for kind, entries in table.items():
         REGISTRIES.setdefault(kind, Registry(kind))
         for name, cls in entries.items():
-            register(kind, name)(cls)
+            register(kind, name, context=function_context.get(cls))(cls)
 
 
 def _distribution(ep) -> str:
@@ -293,7 +288,6 @@ def load_plugins(entry_points=None) -> None:
             PLUGIN_VEHICLES[name] = (str(path), _distribution(ep))
             continue
         try:
-            check_contract(kind, obj)
             REGISTRIES[kind].add(name, obj, origin=_distribution(ep))
         except Exception as exc:
             PLUGIN_ERRORS[ep.name] = f"{where}: {exc}"
