@@ -37,7 +37,7 @@ every built-in and plug-in component when it is registered, and the builder appl
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from typing import Any, ClassVar, Literal, NamedTuple, Protocol, runtime_checkable
+from typing import Any, ClassVar, Literal, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -146,7 +146,10 @@ class ThrusterFault(Protocol):
     """A thruster fault: ``apply(t, u)`` maps commands (..., m) to what the thrusters deliver.
 
     ``fault_active(t)`` says whether it acts at t (bool or batch-shaped bools);
-    ``reset()`` clears captured state (e.g. a stuck value) before a run.
+    ``reset()`` clears captured state (e.g. a stuck value) before a run. Attributes read by
+    the actuators and the builder: ``thrusters`` (0-based indices it acts on),
+    ``before_saturation`` (bool: applied to the command before the limits, else to the
+    saturated thrust), ``onset`` (s).
     """
 
     def reset(self) -> None: ...
@@ -156,7 +159,11 @@ class ThrusterFault(Protocol):
 
 @runtime_checkable
 class SensorFault(Protocol):
-    """A sensor fault on one channel: ``apply(t, value)`` maps the true channel value to the faulted one."""
+    """A sensor fault on one channel: ``apply(t, value)`` maps the true channel value to the faulted one.
+
+    Attributes read by the sensor suite and the builder: ``channel`` (a channel name of
+    `sensors.CHANNELS`), ``onset`` (s). ``fault_active(t)``: bool or batch-shaped bools.
+    """
 
     def reset(self) -> None: ...
     def apply(self, t: float, value: np.ndarray) -> np.ndarray: ...

@@ -62,10 +62,11 @@ from __future__ import annotations
 import functools
 import math
 from pathlib import Path
-from typing import Literal, Protocol, runtime_checkable
+from typing import Literal
 
 import numpy as np
 
+from auvftc.contracts import Current, Disturbance  # the contracts (re-exported here)
 from auvftc.rotations import inertial_to_body_force
 from auvftc.streams import NormalBlocks, generators
 
@@ -101,24 +102,6 @@ PAPER004_SINUSOIDS: dict[str, list[float]] = {
 # --------------------------------------------------------------------------
 # protocols
 # --------------------------------------------------------------------------
-
-
-@runtime_checkable
-class Current(Protocol):
-    """An inertial-frame current velocity ``sample(t, eta) -> v_c (..., 3)`` (m/s) and its
-    rate ``rate(t) -> v̇_c`` (m/s², (..., 3) or broadcastable) over the period that starts at t."""
-
-    def reset(self, t0: float, rng: np.random.Generator | None, batch_shape: tuple = ()) -> None: ...
-    def sample(self, t: float, eta: np.ndarray | None = None) -> np.ndarray: ...
-    def rate(self, t: float) -> np.ndarray | float: ...
-
-
-@runtime_checkable
-class Disturbance(Protocol):
-    """A body-frame generalised force ``sample(t, eta) -> tau_d (..., 6)``."""
-
-    def reset(self, t0: float, rng: np.random.Generator | None, batch_shape: tuple = ()) -> None: ...
-    def sample(self, t: float, eta: np.ndarray | None = None) -> np.ndarray: ...
 
 
 # --------------------------------------------------------------------------

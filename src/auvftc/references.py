@@ -40,12 +40,13 @@ Trajectories of the five studies (method notes in ``shared/papers/``):
 from __future__ import annotations
 
 import bisect
-from typing import Literal, NamedTuple, Protocol, runtime_checkable
+from typing import Literal, NamedTuple
 
 import numpy as np
 import scipy.linalg
 from scipy.interpolate import CubicSpline
 
+from auvftc.contracts import Reference  # the contract (re-exported here)
 from auvftc.rotations import wrap_angle
 
 __all__ = [
@@ -80,17 +81,6 @@ class RefSample(NamedTuple):
     eta: np.ndarray
     eta_dot: np.ndarray
     eta_ddot: np.ndarray
-
-
-@runtime_checkable
-class Reference(Protocol):
-    """A desired trajectory ``t -> (eta_d, eta_d', eta_d'')`` (DESIGN.md §4).
-
-    ``t`` is a python float (scalar time, s). The returned arrays have shape
-    ``broadcast(batch, (6,))`` where ``batch`` comes from the parameters.
-    """
-
-    def __call__(self, t: float) -> RefSample: ...
 
 
 # --------------------------------------------------------------------------

@@ -89,10 +89,11 @@ element gets independent noise.
 from __future__ import annotations
 
 import math
-from typing import Any, Literal, NamedTuple, Protocol, Sequence, runtime_checkable
+from typing import Literal, NamedTuple, Sequence
 
 import numpy as np
 
+from auvftc.contracts import SensorFault  # the contract (re-exported here)
 from auvftc.rotations import wrap_angle
 from auvftc.streams import NormalBlocks, child_generators, generators
 
@@ -198,23 +199,6 @@ class Measurement(NamedTuple):
     y: np.ndarray
     measured: np.ndarray
     faults_active: np.ndarray
-
-
-@runtime_checkable
-class SensorFault(Protocol):
-    """What the suite needs from a sensor fault (see ``auvftc.faults``).
-
-    ``channel`` is a channel name (:data:`CHANNELS`); ``apply(t, value)``
-    maps the true channel value (shape ``batch``) to the faulted value (NaN
-    for a dropout); ``fault_active(t)`` is a bool (or bool array of batch
-    shape).
-    """
-
-    channel: str
-
-    def apply(self, t: float, value: np.ndarray) -> Any: ...
-
-    def fault_active(self, t: float) -> Any: ...
 
 
 # --------------------------------------------------------------------------

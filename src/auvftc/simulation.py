@@ -23,12 +23,12 @@ import math
 import time as _time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, NamedTuple, Protocol
+from typing import Any, Callable, NamedTuple
 
 import numpy as np
 
 from .actuators import ThrusterConfig
-from .contracts import declared
+from .contracts import Controller, declared  # noqa: F401  (Controller: the contract, re-exported)
 from .rotations import body_to_inertial, jacobian_inverse
 from .vehicle.kernel import plant_params, rk4_steps
 from .vehicle.model import DOF_NAMES, VehicleModel
@@ -138,13 +138,6 @@ class Actuators:
             a = np.asarray(f.fault_active(t), dtype=bool)
             out[:, j] = a.reshape(batch, -1).all(axis=1) if a.ndim else a
         return out
-
-
-class Controller(Protocol):
-    def reset(self, t0: float, feedback: Feedback, ref) -> None: ...
-    def step(self, t: float, feedback: Feedback, ref) -> np.ndarray: ...
-    @property
-    def diagnostics(self) -> dict[str, np.ndarray]: ...
 
 
 @dataclass

@@ -5,8 +5,9 @@ An observer receives, once per control period, the measured pose y = η_m (..., 
 ``measures = "state"`` (seed 004's FTESO) — and the thruster command u the controller
 sent over the previous period after saturation, sat(u_cmd) (..., m): what the
 controller knows it commanded, never the faulty force the plant actually received.
-It returns an `Estimate`. An observer whose ``update`` takes a ``lumped`` argument
-also gets the controller's current lumped-dynamics estimate (seeds 000/001).
+It returns an `Estimate`. An observer that declares ``uses_controller_estimate`` also
+gets the controller's current lumped-dynamics estimate (seeds 000/001) as ``lumped=``
+(the contract: `auvftc.contracts.Observer`).
 
 Conventions for `Estimate.disturbance` (declared by each observer class as
 ``disturbance_kind``):
@@ -24,10 +25,11 @@ discontinuous injections may use a boundary layer, documented per class.
 
 from __future__ import annotations
 
-from typing import NamedTuple, Protocol
+from typing import NamedTuple
 
 import numpy as np
 
+from ..contracts import Observer  # the contract (re-exported here)
 from ..vehicle.model import VehicleModel
 
 __all__ = ["Estimate", "Observer", "nominal_acceleration", "input_gain"]
@@ -40,17 +42,6 @@ class Estimate(NamedTuple):
     eta_dot: np.ndarray
     disturbance: np.ndarray | None
     output_error: np.ndarray
-
-
-class Observer(Protocol):
-    disturbance_kind: str | None
-
-    measures: str  # "pose" (default) or "state"
-
-    def reset(self, t0: float, y0: np.ndarray) -> None: ...
-    def update(self, t: float, y: np.ndarray, u: np.ndarray) -> Estimate: ...
-    @property
-    def diagnostics(self) -> dict[str, np.ndarray]: ...
 
 
 def input_gain(vehicle: VehicleModel, eta: np.ndarray) -> np.ndarray:
