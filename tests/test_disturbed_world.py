@@ -7,7 +7,8 @@ from auvftc.environment import ConstantCurrent, Environment
 from auvftc.references import SetPoint
 from auvftc.scenario import ScenarioError, load_scenario, scenario_from_text
 from auvftc.scenario.build import build
-from auvftc.simulation import Actuators, Timing, run_loop
+from auvftc.actuators import Actuators
+from auvftc.simulation import Timing, run_loop
 from auvftc.vehicle import load_vehicle
 
 

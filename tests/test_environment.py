@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from auvftc.environment import (
-    PAPER004_SINUSOIDS,
+    TORPEDO_SURVEY_SINUSOIDS,
     ConstantCurrent,
     Environment,
     GaussMarkovCurrent,
@@ -275,7 +275,7 @@ def test_pulse_is_indicator(t, start, duration):
 
 @pytest.mark.parametrize("t", [0.0, 7.3, 41.0])
 def test_paper004_sinusoids_hand_values(t):
-    d = SinusoidalDisturbance(**PAPER004_SINUSOIDS)
+    d = SinusoidalDisturbance(**TORPEDO_SURVEY_SINUSOIDS)
     expect = [
         4 + 3 * math.sin(0.3 * t),
         5 * math.sin(0.2 * t),
@@ -444,7 +444,7 @@ def test_tabulated_custom_columns_and_errors(tmp_path, table):
 
 def test_environment_composition_and_shapes():
     pulse = PulseDisturbance([10, 10, 0, 0, 0, 0], 1.0, 0.5)
-    sines = SinusoidalDisturbance(**PAPER004_SINUSOIDS)
+    sines = SinusoidalDisturbance(**TORPEDO_SURVEY_SINUSOIDS)
     env = Environment(ConstantCurrent(0.3, beta=math.pi / 2), [pulse, sines])
     env.reset(0.0, np.random.default_rng(0), (4,))
     vc, tau = env.sample(1.2, np.zeros(6))

@@ -9,7 +9,8 @@ from auvftc.rotations import jacobian
 from auvftc.scenario import scenario_from_text
 from auvftc.scenario.build import build
 from auvftc.sensors import Sensor, SensorSuite
-from auvftc.simulation import Actuators, Timing, run_loop
+from auvftc.actuators import Actuators
+from auvftc.simulation import Timing, run_loop
 from auvftc.controllers import PDController
 from auvftc.vehicle import load_vehicle
 

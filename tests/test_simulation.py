@@ -14,7 +14,8 @@ import pytest
 
 from auvftc.actuators import ThrusterConfig
 from auvftc.references import SetPoint
-from auvftc.simulation import Actuators, DivergenceLimits, Timing, run_loop
+from auvftc.actuators import Actuators
+from auvftc.simulation import DivergenceLimits, Timing, run_loop
 from auvftc.vehicle import VehicleModel, load_vehicle
 
 M_YAW, D_YAW = 2.0, 2.0  # time constant m/d = 1 s

@@ -6,7 +6,7 @@
 
 __version__ = "0.1.0"
 
-from .scenario import ScenarioError, list_scenarios, load_scenario  # noqa: E402
-from .simulation import Result, simulate  # noqa: E402
+from .scenario import ScenarioError, list_scenarios, load_scenario, simulate  # noqa: E402
+from .simulation import Result  # noqa: E402
 
 __all__ = ["load_scenario", "list_scenarios", "simulate", "Result", "ScenarioError", "__version__"]

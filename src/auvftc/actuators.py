@@ -26,7 +26,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["ThrusterConfig", "thruster_matrix", "saturate", "Allocator"]
+from .contracts import declared
+
+__all__ = ["ThrusterConfig", "thruster_matrix", "saturate", "Allocator", "Actuators"]
 
 
 def thruster_matrix(positions: np.ndarray, directions: np.ndarray) -> np.ndarray:
@@ -134,3 +136,49 @@ class Allocator:
         if self.matrix.ndim > 2:  # one weighting per run (a merged batch, scenario.batch): (B, m, n)
             return np.einsum("...ij,...j->...i", self.matrix, tau_s)
         return np.einsum("ij,...j->...i", self.matrix, tau_s)
+
+
+class Actuators:
+    """Thruster faults and saturation in the plant (order documented in `faults.py`).
+
+    u_applied = Φ_after(t, sat(Φ_before(t, u_cmd))): faults whose class sets
+    ``before_saturation`` (seed 004's actuator model, eqs. 3–7: the fault acts on
+    the commanded force, then the limit applies) run first, then saturation, then
+    every other fault (the default order saturate → fault of seeds 000–002, where
+    B(I − K) sat(u) is delivered). Within each group faults run in list order.
+    """
+
+    def __init__(self, thrusters: ThrusterConfig, faults=(), saturation: bool = True):
+        self.thrusters = thrusters
+        self.faults = tuple(faults)
+        self.before = tuple(f for f in self.faults if declared("thruster_fault", f, "before_saturation"))
+        self.after = tuple(f for f in self.faults if not declared("thruster_fault", f, "before_saturation"))
+        self.saturation = saturation
+
+    def reset(self) -> None:
+        for f in self.faults:
+            f.reset()
+
+    def __call__(self, t: float, u_cmd: np.ndarray) -> np.ndarray:
+        u = np.asarray(u_cmd, dtype=float)
+        for fault in self.before:
+            u = fault.apply(t, u)
+        if self.saturation:
+            u = self.thrusters.saturate(u)
+        for fault in self.after:
+            u = fault.apply(t, u)
+        return u
+
+    def active(self, t: float, batch: int | None = None) -> np.ndarray:
+        """Activation flag of each fault at t: (n_faults,), or (batch, n_faults) per run.
+
+        A fault whose parameters carry the batch axis (one onset per run, shape (B, 1, ...))
+        is active for run i when it is active on every element of row i.
+        """
+        if batch is None:
+            return np.array([bool(np.all(f.fault_active(t))) for f in self.faults], dtype=bool)
+        out = np.empty((batch, len(self.faults)), dtype=bool)
+        for j, f in enumerate(self.faults):
+            a = np.asarray(f.fault_active(t), dtype=bool)
+            out[:, j] = a.reshape(batch, -1).all(axis=1) if a.ndim else a
+        return out

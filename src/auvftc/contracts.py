@@ -26,7 +26,9 @@ instance) attributes, each with the default that applies when it is not declared
   ``lumped=`` carrying the controller's lumped-dynamics estimate, or None when the
   controller provides none (default False);
 * controller: ``provides_lumped_estimate`` — it exposes ``lumped_estimate`` (..., n) for
-  such observers (default False).
+  such observers (default False);
+* thruster fault: ``before_saturation`` — applied to the command before the thrust limits
+  (default False: to the saturated thrust).
 
 `check_contract` refuses a class that lacks a piece of its kind's contract or declares
 an impossible value, with the class and the piece named; the registry applies it to
@@ -149,7 +151,7 @@ class ThrusterFault(Protocol):
     ``reset()`` clears captured state (e.g. a stuck value) before a run. Attributes read by
     the actuators and the builder: ``thrusters`` (0-based indices it acts on),
     ``before_saturation`` (bool: applied to the command before the limits, else to the
-    saturated thrust), ``onset`` (s).
+    saturated thrust; a declaration, default False), ``onset`` (s).
     """
 
     def reset(self) -> None: ...
@@ -214,6 +216,7 @@ DECLARATIONS: dict[str, dict[str, tuple[Any, tuple | None]]] = {
         "uses_controller_estimate": (False, (True, False)),
     },
     "controller": {"provides_lumped_estimate": (False, (True, False))},
+    "thruster_fault": {"before_saturation": (False, (True, False))},
 }
 
 

@@ -50,7 +50,7 @@ Study settings (method notes in ``shared/papers/``):
   ``PulseDisturbance([10, 10, 0, 0, 0, 0], start=87, duration=0.2)``.
 * [004] note §2.3: τ_dη = [4 + 3 sin 0.3t, 5 sin 0.2t, 2 + 4 sin 0.1t,
   3 + 2 cos 0.1t, 4 cos 0.2t, 4 + cos 0.3t], body frame as printed (G22)
-  [recon] -> :data:`PAPER004_SINUSOIDS` (keyword arguments of
+  [recon] -> :data:`TORPEDO_SURVEY_SINUSOIDS` (keyword arguments of
   :class:`SinusoidalDisturbance`).
 * [004] Eq. (88) (note §2.4, numbered "(93≈)" there; reconstruction (R7)):
   the hydrothermal-plume inflow -> :class:`PlumeDisturbance` with its
@@ -81,7 +81,7 @@ __all__ = [
     "TabulatedDisturbance",
     "Environment",
     "current_direction",
-    "PAPER004_SINUSOIDS",
+    "TORPEDO_SURVEY_SINUSOIDS",
 ]
 
 _NDOF = 6
@@ -89,9 +89,9 @@ _NDOF = 6
 #: time k·dt that rounds to just below an edge still counts as on the edge.
 _T_EPS = 1e-9
 
-#: [004] note §2.3 disturbance set as ``SinusoidalDisturbance(**PAPER004_SINUSOIDS)``:
+#: [004] note §2.3 disturbance set as ``SinusoidalDisturbance(**TORPEDO_SURVEY_SINUSOIDS)``:
 #: cos(x) = sin(x + π/2).
-PAPER004_SINUSOIDS: dict[str, list[float]] = {
+TORPEDO_SURVEY_SINUSOIDS: dict[str, list[float]] = {
     "offset": [4.0, 0.0, 2.0, 3.0, 0.0, 4.0],
     "amplitude": [3.0, 5.0, 4.0, 2.0, 4.0, 1.0],
     "omega": [0.3, 0.2, 0.1, 0.1, 0.2, 0.3],
@@ -543,7 +543,7 @@ class SinusoidalDisturbance(_Stateless):
 
     ``amplitude``, ``omega`` and ``phase`` are 6 numbers (k = 1) or k rows of
     6 numbers; a cosine is a sine with phase π/2. [004]'s set ("τ_dη",
-    4 + 3 sin 0.3t, …) is ``SinusoidalDisturbance(**PAPER004_SINUSOIDS)``.
+    4 + 3 sin 0.3t, …) is ``SinusoidalDisturbance(**TORPEDO_SURVEY_SINUSOIDS)``.
 
     Frame: [004] adds it beside the body control force in its Eq. (2), so the
     note takes it in the body frame (G22) [recon], the default. With

@@ -40,7 +40,7 @@ batch dimensions of ``u``.
   ``tau_c = tau_n + b(t - t0) ((e - 1) tau_n + tau_bar)``,
   ``b = 1 - exp(-a (t - t0))``, applied **before** saturation (Eq. (3)).
 
-Actuator order: :class:`auvftc.simulation.Actuators` computes
+Actuator order: :class:`auvftc.actuators.Actuators` computes
 ``u_applied = faults(t, sat(u_cmd))``. Every fault class has a class attribute
 ``before_saturation``: ``False`` for all thruster faults except
 :class:`GeneralizedActuatorFault` (``True``), whose model in [004] is

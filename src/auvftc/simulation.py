@@ -27,7 +27,7 @@ from typing import Any, Callable, NamedTuple
 
 import numpy as np
 
-from .actuators import ThrusterConfig
+from .actuators import Actuators, ThrusterConfig  # noqa: F401  (Actuators re-exported for callers of run_loop)
 from .contracts import Controller, declared  # noqa: F401  (Controller: the contract, re-exported)
 from .rotations import body_to_inertial, jacobian_inverse
 from .vehicle.kernel import plant_params, rk4_steps
@@ -92,52 +92,6 @@ class DivergenceLimits:
     max_rate: float = 20.0  # rad/s, any body angular rate
     max_position: float = 1.0e5  # m
     max_pitch: float = math.radians(85.0)  # rad, |θ| (J singular at ±90°)
-
-
-class Actuators:
-    """Thruster faults and saturation in the plant (DESIGN.md §1; order documented in `faults.py`).
-
-    u_applied = Φ_after(t, sat(Φ_before(t, u_cmd))): faults whose class sets
-    ``before_saturation`` (seed 004's actuator model, eqs. 3–7: the fault acts on
-    the commanded force, then the limit applies) run first, then saturation, then
-    every other fault (the default order saturate → fault of seeds 000–002, where
-    B(I − K) sat(u) is delivered). Within each group faults run in list order.
-    """
-
-    def __init__(self, thrusters: ThrusterConfig, faults=(), saturation: bool = True):
-        self.thrusters = thrusters
-        self.faults = tuple(faults)
-        self.before = tuple(f for f in self.faults if getattr(f, "before_saturation", False))
-        self.after = tuple(f for f in self.faults if not getattr(f, "before_saturation", False))
-        self.saturation = saturation
-
-    def reset(self) -> None:
-        for f in self.faults:
-            f.reset()
-
-    def __call__(self, t: float, u_cmd: np.ndarray) -> np.ndarray:
-        u = np.asarray(u_cmd, dtype=float)
-        for fault in self.before:
-            u = fault.apply(t, u)
-        if self.saturation:
-            u = self.thrusters.saturate(u)
-        for fault in self.after:
-            u = fault.apply(t, u)
-        return u
-
-    def active(self, t: float, batch: int | None = None) -> np.ndarray:
-        """Activation flag of each fault at t: (n_faults,), or (batch, n_faults) per run.
-
-        A fault whose parameters carry the batch axis (one onset per run, shape (B, 1, ...))
-        is active for run i when it is active on every element of row i.
-        """
-        if batch is None:
-            return np.array([bool(np.all(f.fault_active(t))) for f in self.faults], dtype=bool)
-        out = np.empty((batch, len(self.faults)), dtype=bool)
-        for j, f in enumerate(self.faults):
-            a = np.asarray(f.fault_active(t), dtype=bool)
-            out[:, j] = a.reshape(batch, -1).all(axis=1) if a.ndim else a
-        return out
 
 
 @dataclass
@@ -573,19 +527,3 @@ def _divergence_reason(code: int, limits: DivergenceLimits) -> str:
         5: f"|pitch| exceeded {math.degrees(limits.max_pitch):.0f}° (J(η) singular at ±90°)",
         6: "the controller's command is not finite (its internal states overflowed)",
     }[int(code)]
-
-
-def simulate(scenario, *, progress: Callable[[float], None] | None = None) -> Result:
-    """Run a `Scenario` (see `auvftc.scenario`) and compute its metrics.
-
-    A list of scenarios that share a structure is simulated as one batch along the leading
-    axis (`auvftc.scenario.batch`): the Result's arrays and metrics then have the batch
-    axis first, and row i equals the single run of scenario i.
-    """
-    if isinstance(scenario, (list, tuple)):
-        from .scenario.batch import build_batch
-
-        return build_batch(list(scenario)).run(progress=progress)
-    from .scenario.build import build
-
-    return build(scenario).run(progress=progress)

@@ -19,7 +19,8 @@ from auvftc.controllers.fixed_time import (
 from auvftc.observers.base import nominal_acceleration
 from auvftc.references import HydrothermalSurvey
 from auvftc.rotations import body_to_inertial, jacobian, jacobian_dot
-from auvftc.simulation import Actuators, Feedback, Timing, run_loop
+from auvftc.actuators import Actuators
+from auvftc.simulation import Feedback, Timing, run_loop
 from auvftc.vehicle import load_vehicle
 
 DT = 0.001  # note 004 §5.2: 1 ms control period

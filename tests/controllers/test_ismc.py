@@ -11,7 +11,8 @@ from auvftc.controllers.ismc import TABLE_I, ESOIntegralSMC
 from auvftc.environment import Environment, SinusoidalDisturbance
 from auvftc.references import Sinusoid
 from auvftc.rotations import body_to_inertial, jacobian, jacobian_dot, wrap_angle
-from auvftc.simulation import Actuators, Feedback, Timing, run_loop
+from auvftc.actuators import Actuators
+from auvftc.simulation import Feedback, Timing, run_loop
 from auvftc.vehicle import load_vehicle
 
 DT = 0.1  # seed 003 control sampling interval (note §5)

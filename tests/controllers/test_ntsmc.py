@@ -12,7 +12,8 @@ from auvftc.references import RefSample, Sinusoid
 from auvftc.rotations import body_to_inertial, jacobian, jacobian_dot, wrap_angle
 from auvftc.scenario import load_scenario
 from auvftc.scenario.build import build
-from auvftc.simulation import Actuators, Feedback, Timing, run_loop
+from auvftc.actuators import Actuators
+from auvftc.simulation import Feedback, Timing, run_loop
 from auvftc.vehicle import load_vehicle
 
 DT = 0.01

@@ -8,7 +8,8 @@ import pytest
 from auvftc.controllers.pd import PDController
 from auvftc.references import SetPoint
 from auvftc.rotations import jacobian, rotation, wrap_angle
-from auvftc.simulation import Actuators, Feedback, Timing, run_loop
+from auvftc.actuators import Actuators
+from auvftc.simulation import Feedback, Timing, run_loop
 from auvftc.vehicle import load_vehicle
 
 

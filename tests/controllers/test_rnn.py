@@ -12,10 +12,10 @@ from auvftc.controllers.rnn import (
     euler_step,
     forward,
     initial_weights,
-    laws_000,
-    laws_001,
-    robust_gain_rate_000,
-    robust_gain_rate_001,
+    gradient_weight_laws,
+    taylor_weight_laws,
+    robust_gain_rate,
+    robust_gain_rate_fractional,
     sigmoid,
 )
 
@@ -70,22 +70,22 @@ def test_forward_and_laws_broadcast_over_a_batch():
     x, Qp, yp, s = rng.normal(size=(3, N_IN)), rng.uniform(size=(3, N_H)), rng.normal(size=(3, N_OUT)), rng.normal(size=(3, N_OUT))
     lam = np.array([0.1, 0.5, 2.0])
     pb = forward(wb, x, Qp, yp)
-    rb = laws_001(wb, pb, s, lam, lam, lam, lam)
+    rb = taylor_weight_laws(wb, pb, s, lam, lam, lam, lam)
     for k in range(3):
         pk = forward(ws[k], x[k], Qp[k], yp[k])
         np.testing.assert_allclose(pb.y[k], pk.y, rtol=1e-13)
-        rk = laws_001(ws[k], pk, s[k], lam[k], lam[k], lam[k], lam[k])
+        rk = taylor_weight_laws(ws[k], pk, s[k], lam[k], lam[k], lam[k], lam[k])
         for a, b in zip(rb, rk):
             np.testing.assert_allclose(a[k], b, rtol=1e-13)
 
 
 @pytest.mark.parametrize("which", range(4))
-def test_laws_000_are_gradient_descent_on_s_dot_F_hat(which):
+def test_gradient_weight_laws_are_gradient_descent_on_s_dot_F_hat(which):
     """θ̇ = −λ_θ ∂(sᵀF̂₁)/∂θ for each of W, α, β, γ (context exogenous): checked by central differences."""
     w, p, rng = _pass(seed=4)
     s = rng.normal(size=N_OUT)
     lam = [0.3, 0.7, 1.1, 1.9]
-    rates = laws_000(w, p, s, *lam)
+    rates = gradient_weight_laws(w, p, s, *lam)
     theta = w[which]
     grad = np.zeros_like(theta)
     h = 1e-6
@@ -104,11 +104,11 @@ def test_laws_000_are_gradient_descent_on_s_dot_F_hat(which):
     assert change == pytest.approx(-lam[which] * np.sum(grad**2) * dt, rel=1e-3)
 
 
-def test_laws_001_output_law_uses_the_taylor_bracket_and_shares_the_hidden_laws():
+def test_taylor_weight_laws_output_law_uses_the_taylor_bracket_and_shares_the_hidden_laws():
     w, p, rng = _pass(seed=5)
     s = rng.normal(size=N_OUT)
-    r1 = laws_001(w, p, s, 0.5, 0.6, 0.7, 0.8)
-    r0 = laws_000(w, p, s, 0.5, 0.6, 0.7, 0.8)
+    r1 = taylor_weight_laws(w, p, s, 0.5, 0.6, 0.7, 0.8)
+    r0 = gradient_weight_laws(w, p, s, 0.5, 0.6, 0.7, 0.8)
     D = p.Q * (1 - p.Q)
     bracket = p.Q - D * (w.alpha @ p.x + w.beta @ p.Q_prev + w.gamma @ p.y_prev)  # 001 eq. 7
     np.testing.assert_allclose(r1.W, -0.5 * np.outer(s, bracket), rtol=1e-13)  # 001 eq. 29 (transposed storage)
@@ -120,7 +120,7 @@ def test_laws_001_output_law_uses_the_taylor_bracket_and_shares_the_hidden_laws(
         np.testing.assert_array_equal(a, b)
 
 
-@pytest.mark.parametrize("law", ["000", "001"])
+@pytest.mark.parametrize("law", ["gradient", "taylor"])
 def test_laws_make_the_lyapunov_function_non_increasing(law):
     """On the linearised error model F − F̂₁ = W̃b + ŴD(α̃x + β̃Q̄ + γ̃ȳ) (000 eq. 10 / 001 eq. 7),
     ṡ = −k s − (F − F̂₁) with the laws gives V̇ = −k sᵀs for V = ½sᵀs + Σ ½tr(θ̃ᵀθ̃)/λ_θ (000 eq. 30)."""
@@ -132,12 +132,12 @@ def test_laws_make_the_lyapunov_function_non_increasing(law):
     s = rng.normal(size=N_OUT)
     Qp, yp = rng.uniform(size=N_H), rng.normal(size=N_OUT)
     V = []
-    fn = laws_000 if law == "000" else laws_001
+    fn = gradient_weight_laws if law == "gradient" else taylor_weight_laws
     for i in range(3000):
         x = np.array([np.sin(0.01 * i), np.cos(0.013 * i), 0.3, -0.2])
         p = forward(w, x, Qp, yp)
         til = RNNWeights(*(a - b for a, b in zip(star, w)))
-        b = p.Q if law == "000" else p.Q - p.slope * p.z
+        b = p.Q if law == "gradient" else p.Q - p.slope * p.z
         err = til.W @ b + w.W @ (p.slope * (til.alpha @ x + til.beta @ Qp + til.gamma @ yp))
         V.append(0.5 * s @ s + sum(0.5 * np.sum(t * t) / l for t, l in zip(til, lam)))
         rates = fn(w, p, s, *lam)
@@ -152,15 +152,15 @@ def test_laws_make_the_lyapunov_function_non_increasing(law):
 
 def test_robust_gain_laws_signs_and_boundary_layer():
     s = np.array([-0.3, 0.0, 0.005, 0.2])
-    rb = robust_gain_rate_000(s, 5.0, "b")
+    rb = robust_gain_rate(s, 5.0, "b")
     np.testing.assert_allclose(rb, -5.0 * s * s)
     assert np.all(rb <= 0)  # ĥ(0) = 0 ⇒ ĥ ≤ 0, non-increasing
-    np.testing.assert_allclose(robust_gain_rate_000(s, 5.0, "a"), -5.0 * s)
-    r1 = robust_gain_rate_001(s, 150.0, 12 / 5, 0.01)
+    np.testing.assert_allclose(robust_gain_rate(s, 5.0, "a"), -5.0 * s)
+    r1 = robust_gain_rate_fractional(s, 150.0, 12 / 5, 0.01)
     np.testing.assert_allclose(r1, [-150 * 0.3**2.4, 0.0, 0.0, -150 * 0.2**2.4])  # frozen inside |s| ≤ φ
     assert np.all(r1 <= 0)
     with pytest.raises(ValueError, match="reading"):
-        robust_gain_rate_000(s, 5.0, "c")
+        robust_gain_rate(s, 5.0, "c")
 
 
 def test_recurrent_network_state_handling():
@@ -180,7 +180,7 @@ def test_recurrent_network_state_handling():
     np.testing.assert_array_equal(net.Q_prev, p1.Q)
     np.testing.assert_array_equal(net.y_prev, p1.y)
     assert not np.array_equal(net.forward(x).y, p1.y)  # the context now feeds back
-    rates = laws_000(net.weights, p1, np.ones((2, N_OUT)), 1.0, 1.0, 1.0, 1.0)
+    rates = gradient_weight_laws(net.weights, p1, np.ones((2, N_OUT)), 1.0, 1.0, 1.0, 1.0)
     before = [w.copy() for w in net.weights]
     net.adapt(rates, 0.1, active=np.array([True, False]))
     for name, b, a in zip(RNNWeights._fields, before, net.weights):

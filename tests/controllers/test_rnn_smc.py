@@ -13,7 +13,8 @@ from auvftc.observers.base import input_gain, nominal_acceleration
 from auvftc.references import FigureEight, ReferenceModel
 from auvftc.rotations import jacobian, wrap_angle
 from auvftc.scenario import scenario_from_text
-from auvftc.simulation import Actuators, Feedback, Timing, run_loop
+from auvftc.actuators import Actuators
+from auvftc.simulation import Feedback, Timing, run_loop
 from auvftc.vehicle import load_vehicle
 
 D = [0, 1, 5]

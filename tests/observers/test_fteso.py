@@ -16,11 +16,13 @@ import pytest
 from auvftc.actuators import ThrusterConfig
 from auvftc.controllers.pd import PDController
 from auvftc.observers.base import nominal_acceleration
-from auvftc.observers.fteso import TABLE1_A, AdaptiveFiniteTimeESO, adaptive_gains, gain_conditions, sig
+from auvftc.controllers.sliding.switching import sig
+from auvftc.observers.fteso import TABLE1_A, AdaptiveFiniteTimeESO, adaptive_gains, gain_conditions
 from auvftc.references import Sinusoid
 from auvftc.rotations import body_to_inertial, jacobian, jacobian_dot
 from auvftc.sensors import Sensor, SensorSuite
-from auvftc.simulation import Actuators, Timing, run_loop
+from auvftc.actuators import Actuators
+from auvftc.simulation import Timing, run_loop
 from auvftc.vehicle import VehicleModel, load_vehicle
 from auvftc.vehicle.uncertainty import lumped
 

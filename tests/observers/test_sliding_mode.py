@@ -15,7 +15,8 @@ from auvftc.observers.lmi import check_lmi
 from auvftc.observers.sliding_mode import AdaptiveSlidingModeObserver, SlidingModeObserver
 from auvftc.references import FigureEight
 from auvftc.sensors import Sensor, SensorSuite
-from auvftc.simulation import Actuators, Timing, run_loop
+from auvftc.actuators import Actuators
+from auvftc.simulation import Timing, run_loop
 from auvftc.vehicle import load_vehicle
 from auvftc.vehicle.model import VehicleModel
 

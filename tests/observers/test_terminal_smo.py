@@ -21,7 +21,8 @@ from auvftc.observers.terminal_smo import TerminalSlidingModeObserver
 from auvftc.references import FigureEight
 from auvftc.rotations import wrap_angle
 from auvftc.sensors import Sensor, SensorSuite
-from auvftc.simulation import Actuators, Timing, run_loop
+from auvftc.actuators import Actuators
+from auvftc.simulation import Timing, run_loop
 from auvftc.vehicle import VehicleModel, load_vehicle
 
 from _known_systems import check_batch_equals_singles, double_integrator, damped_yaw, pose, cmd, di_truth, damped_truth, M_Y, DL_Y, DQ_Y  # noqa: E402

@@ -20,7 +20,8 @@ from hypothesis.extra.numpy import arrays
 from auvftc.actuators import ThrusterConfig
 from auvftc.references import SetPoint
 from auvftc.rotations import jacobian, jacobian_dot, rotation, skew
-from auvftc.simulation import Actuators, Timing, run_loop
+from auvftc.actuators import Actuators
+from auvftc.simulation import Timing, run_loop
 from auvftc.vehicle import (
     VehicleModel,
     coriolis_from_mass,

@@ -23,13 +23,13 @@ Q_α = Q_β = Q_γ = D = diag(Q̂ ∘ (1 − Q̂)); Q̄ and ȳ are treated as ex
 Adaptation laws — written in the papers' sign convention, **s = s_paper** with
 e = η_R − η (the controllers of this package use e = η − η_d and pass s_paper = −s):
 
-* seed 000 eq. 29 / recipe §10 step 10 (`laws_000`):
+* seed 000 eq. 29 / recipe §10 step 10 (`gradient_weight_laws`):
 
       Ŵ̇ = −λ_W s Q̂ᵀ,   α̂̇ = −λ_α D Ŵᵀ s xᵀ,   β̂̇ = −λ_β D Ŵᵀ s Q̄ᵀ,   γ̂̇ = −λ_γ D Ŵᵀ s ȳᵀ
 
   These are exactly gradient descent on sᵀF̂₁(θ) (with Q̄, ȳ exogenous): each law is
   θ̇ = −λ_θ ∂(sᵀF̂₁)/∂θ, which the tests check by finite differences.
-* seed 001 eqs. 29–32 (`laws_001`, [recon]): the same α̂, β̂, γ̂ laws and the
+* seed 001 eqs. 29–32 (`taylor_weight_laws`, [recon]): the same α̂, β̂, γ̂ laws and the
   Taylor-corrected output law Ŵ̇ = −Γ_W s [Q̂ − D ẑ]ᵀ, ẑ = α̂x + β̂Q̄ + γ̂ȳ (001 eq. 7).
 
 Both laws cancel the weight-error terms of the Lyapunov functions 000 eq. 30 / 001 eq. 33
@@ -43,7 +43,7 @@ optionally with batch dims (one per run); `check_rate` validates them
 (the laws themselves do not, they run every control period).
 
 The robust-term gain laws that accompany the network (000 §5.4, 001 eqs. 26–27) are
-here too (`robust_gain_rate_000`, `robust_gain_rate_001`), in the same sign convention.
+here too (`robust_gain_rate`, `robust_gain_rate_fractional`), in the same sign convention.
 
 `RecurrentNetwork` holds weights and context for a batch of runs: `forward` evaluates one
 pass without changing anything, `commit` stores its Q, F̂₁ as the next context, `adapt`
@@ -63,11 +63,11 @@ __all__ = [
     "sigmoid",
     "initial_weights",
     "forward",
-    "laws_000",
-    "laws_001",
+    "gradient_weight_laws",
+    "taylor_weight_laws",
     "euler_step",
-    "robust_gain_rate_000",
-    "robust_gain_rate_001",
+    "robust_gain_rate",
+    "robust_gain_rate_fractional",
     "RecurrentNetwork",
     "check_rate",
 ]
@@ -160,7 +160,7 @@ def _hidden_laws(weights: RNNWeights, p: RNNPass, s: np.ndarray, lam_alpha, lam_
     )
 
 
-def laws_000(weights: RNNWeights, p: RNNPass, s_paper: np.ndarray, lam_W, lam_alpha, lam_beta, lam_gamma) -> RNNWeights:
+def gradient_weight_laws(weights: RNNWeights, p: RNNPass, s_paper: np.ndarray, lam_W, lam_alpha, lam_beta, lam_gamma) -> RNNWeights:
     """Weight rates of seed 000 eq. 29 (recipe §10 step 10), for the paper's s (e = η_R − η).
 
     Ŵ̇ = −λ_W s Q̂ᵀ;  α̂̇ = −λ_α D Ŵᵀ s xᵀ;  β̂̇ = −λ_β D Ŵᵀ s Q̄ᵀ;  γ̂̇ = −λ_γ D Ŵᵀ s ȳᵀ, D = diag(Q̂(1 − Q̂)).
@@ -171,7 +171,7 @@ def laws_000(weights: RNNWeights, p: RNNPass, s_paper: np.ndarray, lam_W, lam_al
     return RNNWeights(dW, *_hidden_laws(weights, p, s, lam_alpha, lam_beta, lam_gamma))
 
 
-def laws_001(weights: RNNWeights, p: RNNPass, s_paper: np.ndarray, Gamma_W, Gamma_alpha, Gamma_beta, Gamma_gamma) -> RNNWeights:
+def taylor_weight_laws(weights: RNNWeights, p: RNNPass, s_paper: np.ndarray, Gamma_W, Gamma_alpha, Gamma_beta, Gamma_gamma) -> RNNWeights:
     """Weight rates of seed 001 eqs. 29–32 [recon], for the paper's s (e = η_r − η).
 
     (29) Ŵ̇ = −Γ_W s [Q̂ − D ẑ]ᵀ with ẑ = α̂x + β̂Q̄ + γ̂ȳ (001 writes Ŵ ∈ ℝ^{n_h×3} and
@@ -190,7 +190,7 @@ def euler_step(weights: RNNWeights, rates: RNNWeights, dt: float, active: np.nda
     return RNNWeights(*(w + (a * dt) * r for w, r in zip(weights, rates)))
 
 
-def robust_gain_rate_000(s_paper: np.ndarray, lam_h, reading: Literal["b", "a"] = "b") -> np.ndarray:
+def robust_gain_rate(s_paper: np.ndarray, lam_h, reading: Literal["b", "a"] = "b") -> np.ndarray:
     """ĥ̇ of seed 000's robust term (§5.4), for the paper's s.
 
     Reading (b) (the note's recommendation): Ψ̂ = ĥ ∘ s with ĥ̇ = −λ_h (s ∘ s), which cancels
@@ -205,7 +205,7 @@ def robust_gain_rate_000(s_paper: np.ndarray, lam_h, reading: Literal["b", "a"] 
     raise ValueError(f"reading: must be 'b' or 'a', got {reading!r}")
 
 
-def robust_gain_rate_001(s_paper: np.ndarray, Gamma_h, exponent: float = 12.0 / 5.0, phi=0.01) -> np.ndarray:
+def robust_gain_rate_fractional(s_paper: np.ndarray, Gamma_h, exponent: float = 12.0 / 5.0, phi=0.01) -> np.ndarray:
     """ĥ̇ of seed 001 eq. 27 [recon]: −Γ_h |s|^{12/5} where |s_i| > φ_i, 0 inside the boundary layer.
 
     The fractional-order law with the boundary technique; ĥ(0) = 0 gives ĥ ≤ 0 (non-increasing).

@@ -73,7 +73,7 @@ from ..references import ReferenceModel, RefSample
 from ..rotations import wrap_angle
 from ..vehicle.model import VehicleModel
 from .base import body_force_from_inertial, gain, tracking_errors
-from .rnn import RecurrentNetwork, check_rate, laws_000, laws_001, robust_gain_rate_000, robust_gain_rate_001
+from .rnn import RecurrentNetwork, check_rate, gradient_weight_laws, taylor_weight_laws, robust_gain_rate, robust_gain_rate_fractional
 from .sliding import ConstantExponential, IntegralSurface, PowerRate, Saturation, equivalent_acceleration
 
 __all__ = ["RNNModelInversionSMC", "RNNIntegralSMC"]
@@ -181,7 +181,7 @@ class _RNNSMC:
     context = ("vehicle", "dt")  # build context (auvftc.contracts)
     provides_lumped_estimate = True  # `lumped_estimate` feeds the 000/001 observers
 
-    _law = None  # "000" | "001"
+    _law = None  # "gradient" | "taylor": the output-weight law (controllers.rnn)
     #: the learning rates of a merged batch (scenario.batch) are (B,) arrays, one scalar rate per run
     batch_ranks = {"rates": 0}
 
@@ -297,7 +297,7 @@ class _RNNSMC:
         s_paper = -s
         free = ~saturated
         nn_active = free if self.freeze_under_saturation == "all" else None
-        law = laws_000 if self._law == "000" else laws_001
+        law = gradient_weight_laws if self._law == "gradient" else taylor_weight_laws
         r = self.rates
         rates = law(self.network.weights, p, s_paper, r[self._rate_names[0]], r[self._rate_names[1]],
                     r[self._rate_names[2]], r[self._rate_names[3]])
@@ -347,9 +347,9 @@ class RNNModelInversionSMC(_RNNSMC):
 
     Composition (module docstring): reference model + saturation correction (§5.5, [001] +
     [PH]) → `IntegralSurface` (eq. 26) → ṡ* = −k s (eq. 28) → u = G⁺(η̈_cmd − F̂) (eq. 29),
-    F̂ = F̂₁ + Ψ̂ (eq. 12), the network laws of eq. 29 (`rnn.laws_000`) and the robust
+    F̂ = F̂₁ + Ψ̂ (eq. 12), the network laws of eq. 29 (`rnn.gradient_weight_laws`) and the robust
     term of §5.4: reading (b) Ψ̂ = ĥ∘s_paper, ĥ̇ = −λ_h s∘s (default, the note's
-    recommendation; `rnn.robust_gain_rate_000`) or reading (a) Ψ̂ = ĥ, ĥ̇ = −λ_h s_paper.
+    recommendation; `rnn.robust_gain_rate`) or reading (a) Ψ̂ = ĥ, ĥ̇ = −λ_h s_paper.
 
     Parameters (defaults: seed 000 §6.6, eq. 37 [S?], with the note's choices)
     ----------
@@ -371,7 +371,7 @@ class RNNModelInversionSMC(_RNNSMC):
     allocation_weights : thruster weights of the right inverse (None: G⁺ = Moore–Penrose).
     """
 
-    _law = "000"
+    _law = "gradient"
     _rate_names = ("lambda_W", "lambda_alpha", "lambda_beta", "lambda_gamma")
 
     def __init__(
@@ -418,7 +418,7 @@ class RNNModelInversionSMC(_RNNSMC):
         return -self.h_hat * s if self.robust_reading == "b" else np.broadcast_to(self.h_hat, np.shape(s))
 
     def _h_rate(self, s_paper):
-        return robust_gain_rate_000(s_paper, self.lambda_h, self.robust_reading)
+        return robust_gain_rate(s_paper, self.lambda_h, self.robust_reading)
 
     def _h_interval(self):
         return (-self.h_bound, 0.0) if self.robust_reading == "b" else (-self.h_bound, self.h_bound)
@@ -429,12 +429,12 @@ class RNNIntegralSMC(_RNNSMC):
 
     Composition (module docstring): reference model (21) → `IntegralSurface` (24) with the
     estimated velocity (25) → ṡ* = −k sig^{5/7}(s) (28 [recon], `PowerRate`; exponent 1 gives
-    −k s) → u = G⁺(η̈_cmd − ŴᵀQ̂ − Ψ̂) (28), the network laws (29)–(32) (`rnn.laws_001`), and
+    −k s) → u = G⁺(η̈_cmd − ŴᵀQ̂ − Ψ̂) (28), the network laws (29)–(32) (`rnn.taylor_weight_laws`), and
     the robust term:
 
     * ``robust="adaptive"`` — the split ψ = h(s)∘s (26), Ψ̂ = ĥ∘s_paper with the
       fractional-order law with boundary layer (27): ĥ̇_i = −Γ_h |s_i|^{12/5} for |s_i| > φ_i,
-      0 inside (`rnn.robust_gain_rate_001`);
+      0 inside (`rnn.robust_gain_rate_fractional`);
     * ``robust="known_bound"`` — the comparison design of eq. 48 (note §7): Ψ̂ replaced by
       the a-priori bound K∘sat(s_paper/φ) of eq. 49, K = [6, 3, 7.5]ᵀ, width φ [PH: the φ of
       (27)], i.e. the term −K∘sat(s/φ) in η̈_cmd (`sliding.Saturation`).
@@ -456,7 +456,7 @@ class RNNIntegralSMC(_RNNSMC):
     allocation_weights : thruster weights of the right inverse (None: G⁺ = Moore–Penrose).
     """
 
-    _law = "001"
+    _law = "taylor"
     _rate_names = ("Gamma_W", "Gamma_alpha", "Gamma_beta", "Gamma_gamma")
 
     def __init__(
@@ -524,4 +524,4 @@ class RNNIntegralSMC(_RNNSMC):
     def _h_rate(self, s_paper):
         if self.robust == "known_bound":
             return None
-        return robust_gain_rate_001(s_paper, self.Gamma_h, self.h_exponent, self.phi)
+        return robust_gain_rate_fractional(s_paper, self.Gamma_h, self.h_exponent, self.phi)

@@ -18,6 +18,7 @@ from typing import Literal
 import numpy as np
 
 from ..rotations import body_to_inertial, wrap_angle
+from ..controllers.sliding.switching import sig
 from ..vehicle.model import VehicleModel
 from .base import Estimate, nominal_acceleration
 
@@ -25,21 +26,6 @@ __all__ = ["AdaptiveFiniteTimeESO", "sig", "gain_conditions", "adaptive_gains", 
 
 #: Table 1 of seed 004: A = 0.1 diag(0.01, 0.1, 1.2, 0.8, 1.9, 0.5) on the six DOFs.
 TABLE1_A = (0.001, 0.01, 0.12, 0.08, 0.19, 0.05)
-
-
-def sig(x: np.ndarray, beta, delta: float = 0.0) -> np.ndarray:
-    """sig^β(x) = |x|^β sign(x) elementwise, any shape (note 004 §0; β > 0).
-
-    Computed as sign(x)·|x|^β, so sig^β(0) = 0 exactly and the result is finite for
-    every finite x (no |x|^(β−1) or division is ever formed). With ``delta > 0`` the
-    optional regularisation replaces it on |x| < δ by the chord δ^(β−1) x, which is
-    continuous at |x| = δ and has the finite slope δ^(β−1) at 0 (not in the paper).
-    """
-    x = np.asarray(x, dtype=float)
-    out = np.sign(x) * np.abs(x) ** beta
-    if np.any(delta > 0.0):
-        out = np.where(np.abs(x) < delta, delta ** (np.asarray(beta, dtype=float) - 1.0) * x, out)
-    return out
 
 
 def gain_conditions(beta1, C1, C2, C3, C4) -> dict[str, np.ndarray]:

@@ -79,16 +79,11 @@ import numpy as np
 
 from ..rotations import wrap_angle
 from ..vehicle.model import VehicleModel
+from ..controllers.sliding.switching import sig
 from .base import Estimate, input_gain, nominal_acceleration
 from .lmi import check_lmi, solve_observer_lmi
 
 __all__ = ["SlidingModeObserver", "AdaptiveSlidingModeObserver", "sig"]
-
-
-def sig(x: np.ndarray, a) -> np.ndarray:
-    """|x|^a sgn(x), elementwise; any shape."""
-    x = np.asarray(x, dtype=float)
-    return np.abs(x) ** a * np.sign(x)
 
 
 def _mv(A: np.ndarray, x: np.ndarray) -> np.ndarray:

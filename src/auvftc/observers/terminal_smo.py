@@ -17,17 +17,11 @@ from typing import Literal
 
 import numpy as np
 
+from ..controllers.sliding.switching import sig
 from ..vehicle.model import VehicleModel
 from .high_gain import _block2, _check_error_matrix, _dof_vector, _gain_matrix, _is_diagonal, _mv, _PoseVelocityObserver
 
 __all__ = ["TerminalSlidingModeObserver"]
-
-
-def _sig(x: np.ndarray, a, delta) -> np.ndarray:
-    """sig^a(x) = |x|^a sgn(x); with a boundary layer δ: x · max(|x|, δ)^(a−1) (linear for |x| ≤ δ)."""
-    if delta is None:
-        return np.abs(x) ** a * np.sign(x)
-    return x * np.maximum(np.abs(x), delta) ** (a - 1.0)
 
 
 def _sgn(x: np.ndarray, delta) -> np.ndarray:
@@ -148,7 +142,7 @@ class TerminalSlidingModeObserver(_PoseVelocityObserver):
         return _block2(self.T2 - self.L1, np.eye(n), -(self.T2 @ self.T2 + self.L2), -self.T2)
 
     def _injection(self, delta):
-        v1 = self.b * _sig(delta, self.a, self.boundary_layer)
+        v1 = self.b * sig(delta, self.a, self.boundary_layer)
         v2 = self.c * _sgn(delta, self.boundary_layer)
         k1 = _mv(self.L1, delta) + v1
         k2 = _mv(self._L2p, delta) + v2 + _mv(self.T2, v1)

@@ -12,7 +12,7 @@ from pydantic import ValidationError
 from .schema import ScenarioModel
 from .yamlio import ScenarioError, line_of, load_yaml_with_lines
 
-__all__ = ["Scenario", "ScenarioError", "load_scenario", "list_scenarios", "scenario_from_text"]
+__all__ = ["Scenario", "ScenarioError", "load_scenario", "list_scenarios", "scenario_from_text", "simulate"]
 
 
 @dataclass
@@ -81,3 +81,20 @@ def load_scenario(path_or_name: str | Path) -> Scenario:
             f"unknown scenario {str(path_or_name)!r}; bundled scenarios: {', '.join(list_scenarios()) or '(none)'}"
         )
     return scenario_from_text(res.read_text(), f"{path_or_name}.yaml")
+
+
+def simulate(scenario, *, progress=None):
+    """Run a `Scenario` and compute its metrics: a `auvftc.simulation.Result`.
+
+    A list of scenarios that share a structure is simulated as one batch along the leading
+    axis (`auvftc.scenario.batch`): the Result's arrays and metrics then have the batch
+    axis first, and row i equals the single run of scenario i. `progress`, if given, is
+    called with the completed fraction (0–1) during the run.
+    """
+    if isinstance(scenario, (list, tuple)):
+        from .batch import build_batch
+
+        return build_batch(list(scenario)).run(progress=progress)
+    from .build import build
+
+    return build(scenario).run(progress=progress)

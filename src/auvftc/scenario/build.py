@@ -14,7 +14,8 @@ from .. import metrics as _metrics
 from ..references import ReferenceModel
 from ..environment import Environment
 from ..sensors import CHANNELS, SensorSuite
-from ..simulation import Actuators, DivergenceLimits, Result, Timing, run_loop
+from ..actuators import Actuators
+from ..simulation import DivergenceLimits, Result, Timing, run_loop
 from ..vehicle import DOF_NAMES, VehicleModel, load_vehicle
 from ..contracts import BuildContext, ContractError, check_instance, declared
 from .registry import PLUGIN_ERRORS, REGISTRIES

@@ -211,7 +211,7 @@ def _populate() -> None:
             "waypoints": Waypoints,
             "hydrothermal_survey": HydrothermalSurvey,
         },
-        "controller": {"pd": PDController, "ntsmc": AdaptiveNTSMC, "fixed_time_smc": FixedTimeFTSMC, "ismc_003": ESOIntegralSMC,
+        "controller": {"pd": PDController, "ntsmc": AdaptiveNTSMC, "fixed_time_smc": FixedTimeFTSMC, "eso_ismc": ESOIntegralSMC,
                        "rnn_smc": RNNModelInversionSMC, "rnn_ismc": RNNIntegralSMC},
         "observer": {"backward_difference": BackwardDifference, "fteso": AdaptiveFiniteTimeESO, "mimo_eso": AdaptiveMIMOESO,
                      "smo": SlidingModeObserver, "asmo": AdaptiveSlidingModeObserver,

@@ -94,13 +94,23 @@ def weighted_tanh(s: np.ndarray, sigma) -> np.ndarray:
     return np.tanh(sigma * np.asarray(s))
 
 
-def sig(x: np.ndarray, a) -> np.ndarray:
-    """sig^a(x) = |x|^a sign(x) elementwise, a ≥ 0 (any shape; a broadcasts).
+def sig(x: np.ndarray, a, delta=None) -> np.ndarray:
+    """sig^a(x) = |x|^a sign(x) elementwise, a ≥ 0 (any shape; a and δ broadcast).
 
-    Continuous for a > 0 and sig^a(0) = 0; sig^1 is the identity and sig^0 = sign.
+    Continuous for a > 0 and sig^a(0) = 0; sig^1 is the identity and sig^0 = sign. The one
+    definition every controller and observer uses. With a boundary layer ``delta`` δ > 0
+    (a departure some observers offer, not in the papers) it is x · max(|x|, δ)^(a−1):
+    the chord δ^(a−1) x on |x| < δ, continuous at |x| = δ, with a finite slope at 0;
+    lanes with δ = 0 (or ``delta=None``) keep the plain power.
     """
     x = np.asarray(x, dtype=float)
-    return np.abs(x) ** a * np.sign(x)
+    plain = np.abs(x) ** a * np.sign(x)
+    if delta is None:
+        return plain
+    d = np.asarray(delta, dtype=float)
+    if not np.any(d > 0):
+        return plain
+    return np.where(d > 0, x * np.maximum(np.abs(x), np.where(d > 0, d, 1.0)) ** (np.asarray(a, dtype=float) - 1.0), plain)
 
 
 def sig_derivative(x: np.ndarray, a, eps: float = SIG_EPS) -> np.ndarray:

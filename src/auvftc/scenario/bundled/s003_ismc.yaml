@@ -21,7 +21,7 @@ reference:
   phase: [0.0, 1.5707963267948966, 0.0, 0.0, 0.0, 0.0]
   rate: [0.0, 0.0, 0.0025, 0.0, 0.0, 0.0]
 controller:
-  type: ismc_003          # eqs. 27-36 with Table I gains (the class defaults)
+  type: eso_ismc          # eqs. 27-36 with Table I gains (the class defaults)
 feedback: observer
 observer: {type: mimo_eso}  # eqs. 6-17, w0 = 1.5, gamma2 = 1.5, c1 = 0.8 (Table I), 10 Euler sub-steps (recon)
 sensors:
