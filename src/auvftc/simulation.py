@@ -199,8 +199,18 @@ class Result:
         return np.moveaxis(e, 0, -2)
 
     def to_xarray(self):
-        """An `xarray.Dataset` with dims (*batch, time, dof|thruster)."""
+        """An `xarray.Dataset` with dims (*batch, time, channel), following the CF conventions.
+
+        Every series has ``long_name`` and (where known) ``units`` (`auvftc.units`); its channel
+        axis is a named coordinate: ``dof`` (x … psi), ``dof_active`` (the active DOFs),
+        ``state`` (η then ν: x … psi, u … r), ``axis`` (north, east, down) or ``thruster``.
+        Global attributes: ``Conventions``, ``title``, ``source`` (package version),
+        ``history`` (time and command), the scenario's name, seed and YAML, and the git commit
+        of the source tree when it is a git checkout.
+        """
         import xarray as xr
+
+        from .units import AXIS_NAMES, STATE_NAMES, series_metadata
 
         missing = [name for name in _CORE_LOGS if getattr(self, name) is None]
         if missing:
@@ -208,28 +218,159 @@ class Result:
 
         batch_dims = tuple(f"run{i}" if i else "run" for i in range(len(self.batch_shape)))
         td = batch_dims + ("time",)
-        coords = {"time": self.t, "dof": list(DOF_NAMES), "thruster": list(self.thruster_names)}
-        data = {
-            "eta": (td + ("dof",), self.eta),
-            "nu": (td + ("dof",), self.nu),
-            "eta_ref": (td + ("dof",), self.eta_ref),
-            "eta_dot_ref": (td + ("dof",), self.eta_dot_ref),
-            "tau": (td + ("dof",), self.tau),
-            "u_cmd": (td + ("thruster",), self.u_cmd),
-            "u_applied": (td + ("thruster",), self.u_applied),
-            "valid": (td, self.valid),
-            "status": (batch_dims, self.status.astype(str)),
-            "reason": (batch_dims, self.reason.astype(str)),
-            "t_diverged": (batch_dims, self.t_diverged),
+        active = [DOF_NAMES[i] for i in self.dofs]
+        meta_kw = {
+            "active_dofs": active,
+            "thruster_names": self.thruster_names,
+            "generalized_thrusters": self.attrs.get("actuators") == "generalized",
+            "disturbance_kind": self.attrs.get("disturbance_kind"),
         }
+        coords = {
+            "time": ("time", self.t, {"units": "s", "long_name": "time since the start of the run", "axis": "T"}),
+            "dof": ("dof", list(DOF_NAMES), {"long_name": "degree of freedom (generalised coordinate)"}),
+            "thruster": ("thruster", list(self.thruster_names), {"long_name": "thruster"}),
+        }
+        optional_coords = {
+            "dof_active": ("dof_active", active, {"long_name": "active degree of freedom"}),
+            "state": ("state", list(STATE_NAMES), {"long_name": "state channel: pose η then body velocity ν"}),
+            "axis": ("axis", list(AXIS_NAMES), {"long_name": "earth-frame axis (NED)"}),
+        }
+        data = {}
+        for name in _CORE_LOGS:
+            dim, attrs = series_metadata("core", name, getattr(self, name).shape[-1], **meta_kw)
+            data[name] = (td + (dim,), getattr(self, name), attrs)
+        data["valid"] = (td, self.valid, {"long_name": "sample taken before the run diverged", "units": "1",
+                                          "flag_values": [0, 1], "flag_meanings": "after_divergence valid"})
+        data["status"] = (batch_dims, self.status.astype(str), {"long_name": "run status (ok or diverged)"})
+        data["reason"] = (batch_dims, self.reason.astype(str), {"long_name": "why the run diverged (empty if it did not)"})
+        data["t_diverged"] = (batch_dims, self.t_diverged, {"units": "s", "long_name": "time of divergence (NaN if none)"})
         for group, store in (("est", self.estimates), ("diag", self.diagnostics), ("sig", self.signals)):
             for k, v in store.items():
                 v = np.asarray(v)
-                extra = tuple(f"{group}_{k}_{i}" for i in range(v.ndim - len(td)))
-                data[f"{group}_{k}"] = (td + extra, v)
+                n_extra = v.ndim - len(td)
+                dim, attrs = series_metadata(group, k, v.shape[-1] if n_extra else None, **meta_kw)
+                extra = [f"{group}_{k}_{i}" for i in range(n_extra)]
+                if n_extra and dim is not None:
+                    extra[-1] = dim
+                    if dim in optional_coords:
+                        coords[dim] = optional_coords[dim]
+                data[f"{group}_{k}"] = (td + tuple(extra), v, attrs)
         attrs = {k: (v if isinstance(v, (int, float, str)) else repr(v)) for k, v in self.attrs.items()}
-        attrs["active_dofs"] = ",".join(DOF_NAMES[i] for i in self.dofs)
+        attrs["active_dofs"] = ",".join(active)
+        attrs.update(_provenance_attrs(attrs.get("scenario")))
         return xr.Dataset(data, coords=coords, attrs=attrs)
+
+    PLOTS = ("overview", "path", "pose", "error", "thrusters", "estimates")
+
+    def plot(self, kind: str = "overview", *, run: int = 0, degrees: bool = False, fig=None):
+        """The common figures of one run (matplotlib); returns the `Figure`.
+
+        `kind`: ``"overview"`` (path, tracking errors and thruster forces), ``"path"`` (the
+        horizontal path, north up, equal aspect), ``"pose"`` (η and η_d per active DOF),
+        ``"error"`` (η − η_d per active DOF, angles wrapped), ``"thrusters"`` (commanded and
+        delivered thruster forces) or ``"estimates"`` (the observer's η̇̂ against the true η̇).
+        `run` picks the run of a batch; `degrees` shows angles in degrees. Axes carry units.
+        A result recorded with ``record="metrics"`` has no such series (ValueError).
+        """
+        import matplotlib.pyplot as plt
+
+        from .units import dof_units
+
+        if kind not in self.PLOTS:
+            raise ValueError(f"plot: kind must be one of {', '.join(self.PLOTS)}, got {kind!r}")
+        if self.eta is None or self.u_applied is None:
+            raise ValueError("plot: this result was recorded with record='metrics' and has no time series")
+
+        def pick(a):
+            a = np.asarray(a)
+            return a[np.unravel_index(run, self.batch_shape)] if self.batch_shape else a
+
+        t, valid = self.t, pick(self.valid)
+        names = [DOF_NAMES[i] for i in self.dofs]
+        scale = [math.degrees(1.0) if (degrees and i >= 3) else 1.0 for i in self.dofs]
+        ang_unit = "deg" if degrees else "rad"
+
+        def unit(q, i):
+            u = dof_units(q, [DOF_NAMES[i]])[0].replace(" s-1", "/s").replace(" s-2", "/s²")
+            return u.replace("rad", ang_unit) if i >= 3 else u
+
+        def masked(a):
+            a = np.array(a, dtype=float)
+            a[~valid] = np.nan
+            return a
+
+        fig = fig or plt.figure(figsize=(11, 7) if kind == "overview" else (10, 6), layout="constrained")
+        title = str(self.attrs.get("scenario", ""))
+        if kind in ("pose", "error", "estimates"):
+            if kind == "estimates" and ("eta_dot" not in self.estimates or "eta_dot" not in self.signals):
+                raise ValueError("plot: 'estimates' needs an observer run (estimates and true η̇ logged)")
+            axes = fig.subplots(len(names), 1, sharex=True, squeeze=False)[:, 0]
+            e = masked(pick(self.tracking_error())) if kind == "error" else None
+            for j, (i, ax) in enumerate(zip(self.dofs, axes)):
+                if kind == "pose":
+                    ax.plot(t, masked(pick(self.eta_ref))[:, i] * scale[j], "k--", lw=1, label="reference η_d")
+                    ax.plot(t, masked(pick(self.eta))[:, i] * scale[j], lw=1, label="η")
+                    ax.set_ylabel(f"{names[j]} ({unit('pose', i)})")
+                elif kind == "error":
+                    ax.plot(t, e[:, j] * scale[j], lw=1)
+                    ax.axhline(0.0, color="k", lw=0.5)
+                    ax.set_ylabel(f"e_{names[j]} ({unit('pose', i)})")
+                else:
+                    ax.plot(t, masked(pick(self.signals["eta_dot"]))[:, i] * scale[j], "k", lw=1, label="true η̇")
+                    ax.plot(t, masked(pick(self.estimates["eta_dot"]))[:, i] * scale[j], lw=1, label="estimate")
+                    ax.set_ylabel(f"d{names[j]}/dt ({unit('rate', i)})")
+            axes[0].set_title(f"{title}: {kind}")
+            if kind != "error":
+                axes[0].legend(fontsize=8, loc="upper right")
+            axes[-1].set_xlabel("time (s)")
+            return fig
+        if kind == "path":
+            ax = fig.subplots()
+            self._plot_path(ax, pick, masked)
+            ax.set_title(f"{title}: path")
+            return fig
+        if kind == "thrusters":
+            ax = fig.subplots()
+            self._plot_thrusters(ax, t, pick, masked)
+            ax.set_title(f"{title}: thrusters")
+            return fig
+        grid = fig.subplots(2, 2)
+        self._plot_path(grid[0, 0], pick, masked)
+        grid[0, 0].set_title("path")
+        e = masked(pick(self.tracking_error()))
+        lin = [j for j, i in enumerate(self.dofs) if i < 3]
+        ang = [j for j, i in enumerate(self.dofs) if i >= 3]
+        for ax, js, u in ((grid[0, 1], lin, "m"), (grid[1, 0], ang, ang_unit)):
+            for j in js:
+                ax.plot(t, e[:, j] * scale[j], lw=1, label=names[j])
+            ax.set_xlabel("time (s)")
+            ax.set_ylabel(f"tracking error ({u})")
+            ax.set_title("linear errors" if u == "m" else "angular errors")
+            if js:
+                ax.legend(fontsize=8)
+        self._plot_thrusters(grid[1, 1], t, pick, masked)
+        grid[1, 1].set_title("thrusters (delivered)")
+        fig.suptitle(title)
+        return fig
+
+    def _plot_path(self, ax, pick, masked) -> None:
+        ax.plot(masked(pick(self.eta_ref))[:, 1], masked(pick(self.eta_ref))[:, 0], "k--", lw=1, label="reference")
+        ax.plot(masked(pick(self.eta))[:, 1], masked(pick(self.eta))[:, 0], lw=1, label="vehicle")
+        ax.set_xlabel("y, east (m)")
+        ax.set_ylabel("x, north (m)")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.legend(fontsize=8)
+
+    def _plot_thrusters(self, ax, t, pick, masked) -> None:
+        from .units import _thrust_units
+
+        units = set(_thrust_units(self.thruster_names, self.attrs.get("actuators") == "generalized"))
+        u = masked(pick(self.u_applied))
+        for k, name in enumerate(self.thruster_names):
+            ax.plot(t, u[:, k], lw=0.8, label=name)
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel(f"force ({', '.join(sorted(units))})")
+        ax.legend(fontsize=7, ncol=2)
 
     def save(self, path: str | Path, stride: int = 1) -> Path:
         """Write the time series as compressed netCDF (and metrics alongside as JSON).
@@ -249,6 +390,49 @@ class Result:
         if self.metrics:
             path.with_suffix(".metrics.json").write_text(json.dumps(_jsonable(self.metrics), indent=2))
         return path
+
+
+def _provenance_attrs(scenario: str | None) -> dict[str, str]:
+    """CF global attributes naming what produced a dataset: conventions, version, command, commit."""
+    import datetime
+    import sys
+
+    from . import __version__
+
+    now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    argv0 = sys.argv[0] if sys.argv and sys.argv[0] else ""
+    command = " ".join([Path(argv0).name if argv0 not in ("", "-c", "-m") else f"python {argv0}".strip(), *sys.argv[1:]])
+    out = {
+        "Conventions": "CF-1.10",
+        "title": f"auvftc simulation of scenario {scenario}" if scenario else "auvftc simulation",
+        "source": f"auvftc {__version__}",
+        "auvftc_version": __version__,
+        "history": f"{now}: {command}",
+    }
+    commit = _git_commit()
+    if commit:
+        out["git_commit"] = commit
+    return out
+
+
+def _git_commit() -> str | None:
+    """The commit of the source tree this package was imported from (with "-dirty" if modified), if a git checkout."""
+    global _GIT_COMMIT
+    if _GIT_COMMIT is None:
+        import subprocess
+
+        here = Path(__file__).resolve().parent
+        try:
+            head = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5)
+            dirty = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no"],
+                                   capture_output=True, text=True, timeout=5)
+            _GIT_COMMIT = head.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "") if head.returncode == 0 else ""
+        except (OSError, subprocess.SubprocessError):
+            _GIT_COMMIT = ""
+    return _GIT_COMMIT or None
+
+
+_GIT_COMMIT: str | None = None
 
 
 def _jsonable(obj):

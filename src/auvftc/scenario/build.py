@@ -95,6 +95,7 @@ class Built:
             feedback=self.feedback,
             seed=m.seed,
             scenario_yaml=self.scenario.text,
+            actuators="generalized" if self.actuators.thrusters.generalized else "thrusters",
         )
         return res
 
