@@ -10,14 +10,20 @@ from typing import Any
 from pydantic import ValidationError
 
 from .schema import ScenarioModel
-from .yamlio import ScenarioError, line_of, load_yaml_with_lines
+from .yamlio import ScenarioError, format_path, line_of, load_yaml_with_lines
 
 __all__ = ["Scenario", "ScenarioError", "load_scenario", "list_scenarios", "scenario_from_text"]
 
 
 @dataclass
 class Scenario:
-    """A validated scenario: the parsed model, its source text and the line of every key."""
+    """A validated scenario: the parsed model, its source text and the line of every key.
+
+    Get one with `load_scenario` (a file or a bundled name) or `scenario_from_text`; change
+    parameters with `with_`, which validates the changed scenario at once; run it with
+    `auvftc.simulate`. `model` is the `ScenarioModel` (pydantic) of the file, `text` the YAML
+    it was read from (saved with every result), `lines` the line of every key (for errors).
+    """
 
     model: ScenarioModel
     file: str
@@ -30,6 +36,61 @@ class Scenario:
 
     def error(self, message: str, path=()) -> ScenarioError:
         return ScenarioError(message, file=self.file, path=tuple(path), line=line_of(self.lines, tuple(path)))
+
+    def with_(self, overrides: dict[str, Any] | None = None, /, **changes: Any) -> "Scenario":
+        """A copy with parameters changed by dotted path, validated (and built once) immediately.
+
+        >>> sc = load_scenario("s003_pd")                                     # doctest: +SKIP
+        >>> fast = sc.with_({"timing.duration": 10.0, "controller.kp[0]": 40.0})  # doctest: +SKIP
+        >>> sc.with_(seed=7)                                                  # doctest: +SKIP
+
+        Keys are paths as in a scenario file (``controller.kp``, ``environment.disturbances[0].start``);
+        plain keyword arguments change top-level keys (``name``, ``seed``...). A key whose parent
+        does not exist, or a value the schema or the component rejects (a string for a gain, a
+        negative duration), raises `ScenarioError` naming the key and the value. A new key may be
+        added under an existing mapping (a controller parameter left at its default, say).
+        The copy's `text` is the changed YAML, so results record exactly what ran.
+        """
+        import copy
+
+        import yaml
+
+        from ..campaign.spec import set_path
+        from .yamlio import parse_path
+
+        items = {**(overrides or {}), **changes}
+        if not items:
+            return self
+        data = copy.deepcopy(yaml.safe_load(self.text))
+        where = f"{self.name}.with_()"
+        for key, value in items.items():
+            path = parse_path(key)
+            if not path or format_path(path) != key.replace(" ", ""):
+                raise ScenarioError(f"not a parameter path (use e.g. 'controller.kp' or 'sensors.suite[0].white_sigma'), got {key!r}", file=where)
+            try:
+                set_path(data, path, value)
+            except KeyError as exc:
+                raise ScenarioError(f"no such key in scenario {self.name!r} (missing: {exc.args[0]})", file=where, path=key) from None
+        text = yaml.safe_dump(data, sort_keys=False, allow_unicode=True)
+        try:
+            return scenario_from_text(text, where)
+        except ScenarioError as exc:
+            key = next((k for k in items if _names(exc.path, parse_path(k))), None)
+            if key is None:
+                raise ScenarioError(f"{exc.message} (after changing {', '.join(items)})", file=where, path=exc.path) from None
+            raise ScenarioError(f"{exc.message} (value {items[key]!r})", file=where, path=key) from None
+
+
+def _names(error_path: str, key_path: tuple) -> bool:
+    """Whether an error at `error_path` is about the value set at `key_path` (or inside it).
+
+    Trailing list indices of the key are ignored: the schema reports an element's error
+    on its list (``controller.kp`` for ``controller.kp[0]``).
+    """
+    while key_path and isinstance(key_path[-1], int):
+        key_path = key_path[:-1]
+    base = format_path(key_path)
+    return bool(base) and (error_path == base or error_path.startswith((base + ".", base + "[")))
 
 
 def _bundled_dir():
