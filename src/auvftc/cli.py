@@ -2,26 +2,41 @@
 
 Exit status: 0 success, 1 a run diverged, 2 bad input (malformed scenario, unknown
 name, unreadable file). Bad input is reported as one line on stderr, never a traceback.
+
+Tables go to stdout. ``--format`` chooses how: ``auto`` (the default) draws boxed tables
+on a terminal and plain fixed-width columns otherwise (redirected or piped output);
+``table``, ``plain``, ``csv``, ``json`` and ``markdown`` force one. Every format except the
+boxed table prints numbers in full (shortest round-trip form, e.g. ``0.0030812449104177``);
+with ``csv`` and ``json`` the progress and status lines go to stderr so stdout parses.
+Tables carry units; angles are in rad, or in deg with ``--degrees``.
+
+Heavy modules (numpy, the simulation) are imported inside the commands, so ``--help``
+starts quickly.
 """
 
 from __future__ import annotations
 
+import math
 import os
 import sys
 import time
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Optional
 
-import numpy as np
 import typer
 from rich.console import Console
 from rich.table import Table
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, help="Fault-tolerant control of underwater vehicles.")
-list_app = typer.Typer(no_args_is_help=True, help="List bundled scenarios, vehicles and components.")
+list_app = typer.Typer(no_args_is_help=True, help="List bundled scenarios, vehicles, campaigns and components.")
 app.add_typer(list_app, name="list")
 console = Console()
 err_console = Console(stderr=True)
+
+FORMATS = ("auto", "table", "plain", "csv", "json", "markdown")
+FORMAT_HELP = "output: auto (boxed on a terminal, plain otherwise), table, plain, csv, json, markdown"
+DEGREES_HELP = "angles (and angle metrics) in degrees instead of radians"
 
 
 def _fail(msg: str, code: int = 2):
@@ -31,36 +46,151 @@ def _fail(msg: str, code: int = 2):
 
 def _fmt(x) -> str:
     x = float(x)
-    if not np.isfinite(x):
+    if not math.isfinite(x):
         return str(x)
     if x == 0 or 1e-2 <= abs(x) < 1e5:
         return f"{x:.4g}"
     return f"{x:.2e}"
 
 
-def metrics_table(title: str, metrics: dict, columns: list[str] | None = None) -> Table:
-    """A rich table of scalar metrics: one row per metric family, one column per DOF."""
-    table = Table(title=title, title_justify="left")
+def _full(x) -> str:
+    """A cell in full: floats in their shortest round-trip form (never rounded or cut)."""
+    if x is None:
+        return ""
+    if isinstance(x, bool):
+        return str(x)
+    if isinstance(x, int):
+        return str(x)
+    if isinstance(x, float) or hasattr(x, "dtype"):
+        try:
+            return repr(float(x))
+        except (TypeError, ValueError):
+            return str(x)
+    return str(x)
+
+
+@dataclass
+class TableData:
+    """A table to print: title, column names, rows of cells (numbers or text), an optional note."""
+
+    title: str
+    columns: list[str]
+    rows: list[list] = field(default_factory=list)
+    note: str = ""
+
+    def numeric(self, j: int) -> bool:
+        return any(isinstance(r[j], (int, float)) and not isinstance(r[j], bool) or hasattr(r[j], "dtype") for r in self.rows)
+
+
+def _check_format(fmt: str) -> str:
+    if fmt not in FORMATS:
+        _fail(f"--format: unknown format {fmt!r}; choose from: {', '.join(FORMATS)}")
+    if fmt == "auto":
+        return "table" if console.is_terminal else "plain"
+    return fmt
+
+
+def _info(msg: str, fmt: str) -> None:
+    """A status line: stdout for the human formats, stderr with csv/json (stdout stays parseable)."""
+    (err_console if fmt in ("csv", "json") else console).print(msg, highlight=False, soft_wrap=True, markup=False)
+
+
+def emit(tables: list[TableData], fmt: str) -> None:
+    """Print tables in `fmt` (already resolved by `_check_format`)."""
+    import csv
+    import io
+    import json
+
+    if fmt == "json":
+        def cell(v):
+            if isinstance(v, (int, float)) and not isinstance(v, bool) or hasattr(v, "dtype"):
+                try:
+                    f = float(v)
+                except (TypeError, ValueError):
+                    return str(v)
+                return f if math.isfinite(f) else str(f)
+            return v
+        doc = {t.title: [dict(zip(t.columns, map(cell, r))) for r in t.rows] for t in tables}
+        sys.stdout.write(json.dumps(doc, indent=2, ensure_ascii=False) + "\n")
+        return
+    for k, t in enumerate(tables):
+        if fmt == "table":
+            table = Table(title=t.title, title_justify="left")
+            for j, c in enumerate(t.columns):
+                table.add_column(c, justify="right" if t.numeric(j) else "left", overflow="fold")
+            for r in t.rows:
+                table.add_row(*[_fmt(v) if (isinstance(v, float) or hasattr(v, "dtype")) else ("" if v is None else str(v)) for v in r])
+            console.print(table)
+            if t.note:
+                console.print(f"[dim]{t.note}[/dim]", highlight=False, soft_wrap=True)
+            continue
+        cells = [[_full(v) for v in r] for r in t.rows]
+        out = sys.stdout
+        if fmt == "csv":
+            if len(tables) > 1:
+                out.write(("\n" if k else "") + f"# {t.title}\n")
+            buf = io.StringIO()
+            w = csv.writer(buf, lineterminator="\n")
+            w.writerow(t.columns)
+            w.writerows(cells)
+            out.write(buf.getvalue())
+        elif fmt == "markdown":
+            esc = lambda x: x.replace("|", "\\|")  # noqa: E731
+            out.write(("\n" if k else "") + f"### {t.title}\n\n")
+            out.write("| " + " | ".join(map(esc, t.columns)) + " |\n")
+            out.write("|" + "|".join("---:" if t.numeric(j) else "---" for j in range(len(t.columns))) + "|\n")
+            for r in cells:
+                out.write("| " + " | ".join(map(esc, r)) + " |\n")
+            if t.note:
+                out.write(f"\n{t.note}\n")
+        else:  # plain: fixed-width columns, every cell in full
+            widths = [max([len(c)] + [len(r[j]) for r in cells]) for j, c in enumerate(t.columns)]
+            num = [t.numeric(j) for j in range(len(t.columns))]
+
+            def line(vals):
+                return "  ".join(v.rjust(w) if n else v.ljust(w) for v, w, n in zip(vals, widths, num)).rstrip()
+
+            out.write(("\n" if k else "") + t.title + "\n")
+            out.write(line(t.columns) + "\n")
+            out.write("  ".join("-" * w for w in widths) + "\n")
+            for r in cells:
+                out.write(line(r) + "\n")
+            if t.note:
+                out.write(t.note + "\n")
+    sys.stdout.flush()
+
+
+_DOFS = ("x", "y", "z", "phi", "theta", "psi")
+
+
+def metrics_table(title: str, metrics: dict, degrees: bool = False) -> TableData:
+    """Scalar metrics: one row per metric family, one column per DOF, the unit of each row.
+
+    A row mixing linear and angular DOFs gives both units, ``linear | angular``.
+    """
+    from .units import metric_unit
+
     per_dof: dict[str, dict[str, float]] = {}
     scalars: dict[str, float] = {}
-    dof_names = ("x", "y", "z", "phi", "theta", "psi")
     for k, v in metrics.items():
         if k == "status":
             continue
         base, _, dof = k.rpartition("_")
-        if base and dof in dof_names:
+        if base and dof in _DOFS:
             per_dof.setdefault(base, {})[dof] = v
         else:
             scalars[k] = v
-    dofs = [d for d in dof_names if any(d in row for row in per_dof.values())]
-    table.add_column("metric")
-    for d in dofs:
-        table.add_column(d, justify="right")
+    dofs = [d for d in _DOFS if any(d in row for row in per_dof.values())]
+    rows = []
     for base, row in per_dof.items():
-        table.add_row(base, *[_fmt(row[d]) if d in row else "" for d in dofs])
+        units = list(dict.fromkeys(metric_unit(f"{base}_{d}", degrees)[0] for d in dofs if d in row))
+        cells = [float(row[d]) * metric_unit(f"{base}_{d}", degrees)[1] if d in row else None for d in dofs]
+        rows.append([base, " | ".join(units), *cells])
     for k, v in scalars.items():
-        table.add_row(k, _fmt(v), *[""] * (len(dofs) - 1))
-    return table
+        unit, factor = metric_unit(k, degrees)
+        rows.append([k, unit, float(v) * factor, *[None] * (len(dofs) - 1)])
+    return TableData(title, ["metric", "unit", *dofs], rows,
+                     note="unit: linear DOFs | angular DOFs" if any(d in dofs for d in _DOFS[3:]) and any(d in dofs for d in _DOFS[:3]) else "")
 
 
 def _without_faults(sc):
@@ -74,19 +204,19 @@ def _without_faults(sc):
     return replace(sc, model=model)
 
 
-def comparison_table(title: str, runs: list[tuple[str, dict]]) -> Table:
-    """Metrics of several runs side by side (one column per run)."""
-    table = Table(title=title, title_justify="left")
-    table.add_column("metric")
-    for label, _ in runs:
-        table.add_column(label, justify="right")
+def comparison_table(title: str, runs: list[tuple[str, dict]], degrees: bool = False) -> TableData:
+    """Metrics of several runs side by side (one column per run), with the unit of each row."""
+    from .units import metric_unit
+
     # the headline metrics; the integral ones (iae, ise, itae, itse) are in the saved JSON
     skip = ("iae_", "ise_", "itae_", "itse_", "settling_")
     keys = [k for k in runs[0][1] if k != "status" and (k == "settling_all" or not k.startswith(skip))]
+    rows = []
     for k in keys:
-        table.add_row(k, *[_fmt(m[k]) if k in m else "" for _, m in runs])
-    table.add_row("status", *[str(m.get("status", "")) for _, m in runs])
-    return table
+        unit, factor = metric_unit(k, degrees)
+        rows.append([k, unit, *[float(m[k]) * factor if k in m else None for _, m in runs]])
+    rows.append(["status", "", *[str(m.get("status", "")) for _, m in runs]])
+    return TableData(title, ["metric", "unit", *[label for label, _ in runs]], rows)
 
 
 @app.command()
@@ -95,6 +225,8 @@ def run(
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="write each run's time series (netCDF) and metrics (JSON) here"),
     fault_effect: bool = typer.Option(False, "--fault-effect", help="also run each scenario without its faults and compare"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
+    fmt: str = typer.Option("auto", "--format", "-f", help=FORMAT_HELP),
+    degrees: bool = typer.Option(False, "--degrees", help=DEGREES_HELP),
 ):
     """Simulate scenarios and print their metrics (side by side when there are several)."""
     from rich.progress import Progress
@@ -102,6 +234,7 @@ def run(
     from .scenario import ScenarioError, load_scenario
     from .scenario.build import build
 
+    fmt = _check_format(fmt)
     jobs = []
     try:
         for name in scenarios:
@@ -114,29 +247,28 @@ def run(
         _fail(str(exc))
     results = []
     for sc, built in jobs:
-        if quiet:
+        if quiet or not err_console.is_terminal:
             res = built.run()
         else:
             with Progress(console=err_console, transient=True) as prog:
                 task = prog.add_task(f"simulating {sc.name}", total=1.0)
                 res = built.run(progress=lambda f: prog.update(task, completed=f))
         steps = res.t.size - 1
-        console.print(
-            f"[bold]{sc.name}[/bold]: status {res.status}, {res.t[-1]:g} s simulated in {res.wall_time:.2f} s "
-            f"({1e6 * res.wall_time / max(steps, 1):.1f} µs per control step)",
-            highlight=False,
+        _info(
+            f"{sc.name}: status {res.status}, {res.t[-1]:g} s simulated in {res.wall_time:.2f} s "
+            f"({1e6 * res.wall_time / max(steps, 1):.1f} µs per control step)", fmt,
         )
         if str(res.status) != "ok":
-            console.print(f"[yellow]{res.reason}[/yellow]; metrics cover the valid span only", highlight=False)
+            _info(f"{res.reason}; metrics cover the valid span only", fmt)
         if out is not None:
             path = res.save(Path(out) / f"{sc.name.replace(' ', '_').replace('(', '').replace(')', '')}.nc")
-            console.print(f"saved {path}")
+            _info(f"saved {path}", fmt)
         results.append((sc, res))
     if len(results) == 1:
         sc, res = results[0]
-        console.print(metrics_table(f"metrics (t ≥ {sc.model.metrics.t_start:g} s)", res.metrics))
+        emit([metrics_table(f"metrics (t ≥ {sc.model.metrics.t_start:g} s)", res.metrics, degrees)], fmt)
     else:
-        console.print(comparison_table("metrics", [(sc.name, res.metrics) for sc, res in results]))
+        emit([comparison_table("metrics", [(sc.name, res.metrics) for sc, res in results], degrees)], fmt)
     if any(str(res.status) != "ok" for _, res in results):
         raise typer.Exit(1)
 
@@ -265,6 +397,56 @@ campaign_app = typer.Typer(no_args_is_help=True, help="Monte Carlo campaigns: ru
 app.add_typer(campaign_app, name="campaign")
 
 
+def _check_campaign_name(spec: str) -> None:
+    """An argument that is neither a file nor a bundled campaign: fail, listing the bundled ones."""
+    from .catalog import list_campaigns
+
+    p = Path(spec)
+    if p.is_file() or spec in list_campaigns():
+        return
+    if p.suffix in (".yaml", ".yml") or os.sep in spec:
+        _fail(f"{spec}: no such campaign file")
+    _fail(f"unknown campaign {spec!r}; bundled campaigns: {', '.join(list_campaigns())} (or give a campaign YAML file)")
+
+
+def _campaign_with(camp, out: Path, runs: int | None, seed: int | None):
+    """The campaign with --runs/--seed applied, validated; its file is written to OUT/campaign.input.yaml.
+
+    The runner loads the campaign from a file in every worker, so the changed spec is a file
+    in the output folder (beside the runner's own copy of what ran). Nothing is written when
+    the changed spec does not validate.
+    """
+    import tempfile
+
+    import yaml
+
+    from .campaign.spec import load_campaign
+
+    if runs is not None and camp.spec.grid is not None:
+        raise ValueError(f"--runs: {camp.file} is a grid of {camp.n_runs} runs; --runs applies to randomised campaigns")
+    data = yaml.safe_load(camp.text)
+    changed = []
+    if runs is not None:
+        data["runs"] = runs
+        changed.append(f"--runs {runs}")
+    if seed is not None:
+        data["seed"] = seed
+        changed.append(f"--seed {seed}")
+    text = f"# {camp.file} with {' '.join(changed)} (auvftc campaign run)\n" + yaml.safe_dump(data, sort_keys=False, allow_unicode=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        probe = Path(tmp) / "campaign.yaml"
+        probe.write_text(text)
+        try:
+            load_campaign(probe)
+        except ValueError as exc:
+            msg = str(exc).replace(str(probe), f"{camp.file} ({' '.join(changed)})")
+            raise ValueError(msg) from None
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "campaign.input.yaml"
+    path.write_text(text)
+    return load_campaign(path)
+
+
 @campaign_app.command("run")
 def campaign_run(
     spec: str = typer.Argument(..., help="campaign YAML file or bundled campaign name"),
@@ -273,6 +455,8 @@ def campaign_run(
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address, e.g. tcp://127.0.0.1:8786"),
     workers: Optional[int] = typer.Option(None, "--workers", help="local worker processes (default: all cores)"),
     batch_size: Optional[int] = typer.Option(None, "--batch-size", help="override the spec's batch size"),
+    runs: Optional[int] = typer.Option(None, "--runs", "-n", help="override the spec's number of runs N (randomised campaigns)"),
+    seed: Optional[int] = typer.Option(None, "--seed", help="override the spec's campaign seed"),
 ):
     """Run a campaign; every finished batch is stored at once, so Ctrl-C loses at most the running batches."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
@@ -281,11 +465,14 @@ def campaign_run(
     from .campaign.spec import load_campaign
     from .scenario import ScenarioError
 
+    _check_campaign_name(spec)
     try:
         camp = load_campaign(spec)
+        out = out or Path("results") / camp.spec.name
+        if runs is not None or seed is not None:
+            camp = _campaign_with(camp, out, runs, seed)
     except (ScenarioError, ValueError, OSError) as exc:
         _fail(str(exc))
-    out = out or Path("results") / camp.spec.name
     total = camp.n_runs * len(camp.spec.methods)
     with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[rate]}"),
                   TimeElapsedColumn(), TimeRemainingColumn(), console=err_console) as prog:
@@ -317,69 +504,86 @@ def campaign_run(
 
 
 @campaign_app.command("summarize")
-def campaign_summarize(result_dir: Path = typer.Argument(..., help="a campaign output folder")):
-    """Per-method metric distributions, divergence rates, paired comparisons (bootstrap CI, Wilcoxon)."""
-    from .campaign.summary import summarize
+def campaign_summarize(
+    result_dir: Path = typer.Argument(..., help="a campaign output folder"),
+    fmt: str = typer.Option("auto", "--format", "-f", help=FORMAT_HELP),
+    degrees: bool = typer.Option(False, "--degrees", help=DEGREES_HELP),
+    html: Optional[Path] = typer.Option(None, "--html", help="HTML summary file (default RESULT_DIR/summary.html)"),
+):
+    """Runs per status, per-method metric distributions, paired comparisons (bootstrap CI, Wilcoxon); writes CSV and HTML."""
+    from .campaign.summary import summarize, write_html
 
+    fmt = _check_format(fmt)
+    if not result_dir.is_dir():
+        _fail(f"{result_dir}: no such folder")
     try:
-        dist, pairs, figs = summarize(result_dir)
-    except ValueError as exc:
+        counts, dist, pairs, figs = summarize(result_dir, degrees=degrees)
+    except (ValueError, OSError) as exc:
         _fail(str(exc))
-    table = Table("method", "metric", "n", "mean", "median", "p5", "p95", "diverged", title="distributions (runs that did not diverge)", title_justify="left")
-    for r in dist.itertuples():
-        table.add_row(r.method, r.metric, str(r.n), _fmt(r.mean), _fmt(r.median), _fmt(r.p5), _fmt(r.p95), f"{100 * r.diverged:.1f} %")
-    console.print(table)
-    table = Table("A − B", "metric", "n", "median diff", "95 % CI", "Wilcoxon p", title="paired comparisons (same random draws)", title_justify="left")
-    for r in pairs.itertuples():
-        table.add_row(f"{r.a} − {r.b}", r.metric, str(r.n), _fmt(r.median_diff), f"[{_fmt(r.ci_low)}, {_fmt(r.ci_high)}]", _fmt(r.wilcoxon_p))
-    console.print(table)
+    ang = "deg" if degrees else "rad"
+    tables = [
+        TableData("runs per status", list(counts.columns), counts.values.tolist()),
+        TableData(
+            f"distributions (finite values of the runs that ended ok; angles in {ang})",
+            ["method", "metric", "unit", "runs", "ok", "nan", "inf", "n", "mean", "median", "p5", "p95", "diverged %"],
+            [[r.method, r.metric, r.unit, int(r.runs), int(r.ok), int(r.nan), int(r.inf), int(r.n), r.mean, r.median, r.p5, r.p95,
+              100 * r.diverged] for r in dist.itertuples()],
+            note="nan/inf: ok runs whose value is not finite (not in n); diverged %: of all runs",
+        ),
+        TableData(
+            f"paired comparisons (same random draws; angles in {ang})",
+            ["A − B", "metric", "unit", "pairs", "non-finite", "n", "median diff", "CI 2.5 %", "CI 97.5 %", "Wilcoxon p"],
+            [[f"{r.a} − {r.b}", r.metric, r.unit, int(r.pairs), int(r.non_finite), int(r.n), r.median_diff, r.ci_low, r.ci_high,
+              r.wilcoxon_p] for r in pairs.itertuples()],
+            note="pairs: runs both methods completed; non-finite: pairs with a non-finite value (not in n)",
+        ),
+    ]
+    emit(tables, fmt)
+    counts.to_csv(result_dir / "summary_status.csv", index=False)
     dist.to_csv(result_dir / "summary_distributions.csv", index=False)
     pairs.to_csv(result_dir / "summary_paired.csv", index=False)
-    console.print(f"figures: {', '.join(figs)}; tables: summary_distributions.csv, summary_paired.csv")
+    page = write_html(html or result_dir / "summary.html", f"campaign summary: {result_dir.name}", counts, dist, pairs, figs,
+                      note=f"{result_dir.resolve()}; angles in {ang}; values in SI units otherwise")
+    _info(f"figures: {', '.join(figs)}; tables: summary_status.csv, summary_distributions.csv, summary_paired.csv; "
+          f"HTML: {page}", fmt)
 
 
 @list_app.command("scenarios")
-def list_scenarios_cmd():
+def list_scenarios_cmd(fmt: str = typer.Option("auto", "--format", "-f", help=FORMAT_HELP)):
     """Bundled scenarios."""
-    from .scenario import list_scenarios
+    from .catalog import list_scenarios
 
-    table = Table("scenario", "description")
-    for name, desc in list_scenarios().items():
-        table.add_row(name, desc)
-    console.print(table)
+    fmt = _check_format(fmt)
+    emit([TableData("scenarios", ["scenario", "description"], [[k, v] for k, v in list_scenarios().items()])], fmt)
 
 
 @list_app.command("vehicles")
-def list_vehicles_cmd():
+def list_vehicles_cmd(fmt: str = typer.Option("auto", "--format", "-f", help=FORMAT_HELP)):
     """Bundled vehicles, with how many of their numbers are published."""
-    from collections import Counter
+    from .catalog import list_vehicles
 
-    from .vehicle import list_vehicles, load_vehicle
+    fmt = _check_format(fmt)
+    rows = [[k, v["name"], ",".join(v["dofs"]), v["thrusters"], *v["provenance"].values()] for k, v in list_vehicles().items()]
+    emit([TableData("vehicles", ["vehicle", "name", "DOFs", "thrusters", "published", "derived", "reconstructed", "placeholder"], rows)], fmt)
 
-    table = Table("vehicle", "name", "DOFs", "thrusters", "published / derived / reconstructed / placeholder")
-    for key in list_vehicles():
-        v = load_vehicle(key)
-        c = Counter(item["tag"] for item in v.provenance["items"].values())
-        table.add_row(
-            key,
-            v.name,
-            ",".join(("x", "y", "z", "phi", "theta", "psi")[i] for i in v.dofs),
-            str(v.m),
-            f"{c['published']} / {c['derived']} / {c['reconstructed']} / {c['placeholder']}",
-        )
-    console.print(table)
+
+@list_app.command("campaigns")
+def list_campaigns_cmd(fmt: str = typer.Option("auto", "--format", "-f", help=FORMAT_HELP)):
+    """Bundled Monte Carlo campaigns."""
+    from .catalog import list_campaigns
+
+    fmt = _check_format(fmt)
+    emit([TableData("campaigns", ["campaign", "description"], [[k, v] for k, v in list_campaigns().items()])], fmt)
 
 
 @list_app.command("components")
-def list_components_cmd():
+def list_components_cmd(fmt: str = typer.Option("auto", "--format", "-f", help=FORMAT_HELP)):
     """Component types a scenario may name, by kind."""
-    from .scenario.registry import REGISTRIES
+    from .catalog import list_components
 
-    table = Table("kind", "type", "summary")
-    for kind, reg in sorted(REGISTRIES.items()):
-        for name in reg.names():
-            table.add_row(kind, name, reg.entry(name).summary)
-    console.print(table)
+    fmt = _check_format(fmt)
+    rows = [[kind, name, summary] for kind, reg in list_components().items() for name, summary in reg.items()]
+    emit([TableData("components", ["kind", "type", "summary"], rows)], fmt)
 
 
 def main(argv: list[str] | None = None) -> int:
