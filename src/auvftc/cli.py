@@ -92,7 +92,7 @@ def _check_format(fmt: str) -> str:
 
 def _info(msg: str, fmt: str) -> None:
     """A status line: stdout for the human formats, stderr with csv/json (stdout stays parseable)."""
-    (err_console if fmt in ("csv", "json") else console).print(msg, highlight=False, soft_wrap=True, markup=False)
+    print(msg, file=sys.stderr if fmt in ("csv", "json") else sys.stdout, flush=True)
 
 
 def emit(tables: list[TableData], fmt: str) -> None:
