@@ -586,6 +586,13 @@ def list_components_cmd(fmt: str = typer.Option("auto", "--format", "-f", help=F
     emit([TableData("components", ["kind", "type", "summary"], rows)], fmt)
 
 
+def __getattr__(name: str):
+    """``click_command``: the Click command behind the Typer app (used to document the CLI)."""
+    if name == "click_command":
+        return typer.main.get_command(app)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
 def main(argv: list[str] | None = None) -> int:
     try:
         app(args=argv, standalone_mode=True)

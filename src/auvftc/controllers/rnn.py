@@ -14,7 +14,7 @@ W (..., n_out, n_h), α (..., n_h, n_in), β (..., n_h, n_h), γ (..., n_h, n_ou
 W is stored as 000 writes it (F̂₁ = W Q, W ∈ ℝ^{3×6}); seed 001's Ŵ ∈ ℝ^{6×3} (ŷ = ŴᵀQ̂)
 is its transpose, and its laws are transposed accordingly. Seeds 000/001: 6 hidden
 neurons, 3 outputs; 000 has 4 inputs [ψ, η̂̇], 001 has 6 inputs [η, η̂̇]; every initial
-weight is drawn from U[0, 0.5] [S].
+weight is drawn from U(0, 0.5) [S].
 
 Jacobians (000 §3.2 [R], 001 eq. 7): all three hidden arguments enter the same z, so
 Q_α = Q_β = Q_γ = D = diag(Q̂ ∘ (1 − Q̂)); Q̄ and ȳ are treated as exogenous inputs

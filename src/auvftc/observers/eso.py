@@ -225,6 +225,8 @@ class AdaptiveMIMOESO:
     * Gains: w0 may be one value per active DOF (the paper has one scalar); κ and Q are
       then applied per DOF. All gains may carry leading batch dimensions.
 
+    `diagnostics`: ρ̂2 (...) and ‖Ỹ‖ (...) at the last update.
+
     Parameters
     ----------
     vehicle : the NOMINAL vehicle model.   dt : control period (s).
@@ -237,8 +239,6 @@ class AdaptiveMIMOESO:
     rho2_leakage : σ ≥ 0 (1/s), σ-modification of (15) (0 = paper).
     rho2_dead_zone : d0 ≥ 0 (m/rad, on ‖Ỹ‖), dead zone of (15) (0 = paper).
     injection_scheme : "implicit" (default) or "explicit" (the note's literal Euler).
-
-    `diagnostics`: ρ̂2 (...) and ‖Ỹ‖ (...) at the last update.
     """
 
     disturbance_kind = "lumped_acceleration"
