@@ -1,5 +1,5 @@
 """Tests for auvftc.references.HydrothermalSurvey: the [004] TAG survey
-reference (note §5.3): spline approach through the 38-point table, then the
+reference: spline approach through the 38-point table, then the
 encircle of the vent."""
 
 from __future__ import annotations
@@ -72,7 +72,7 @@ def test_table_is_the_note_table():
 
 
 def test_timing():
-    # note §5.2/§5.3: approach on [0, 120] s, encircle on [120, 200] s, two laps, rising 8 m
+    # : approach on [0, 120] s, encircle on [120, 200] s, two laps, rising 8 m
     assert REF.t_encircle == T38
     assert REF.t_final == TF and REF.duration == TF
     assert REF.laps == pytest.approx(2.0, abs=1e-12)
@@ -92,7 +92,7 @@ def test_passes_through_table_points_at_their_times(j):
 
 
 def test_note_regression_values():
-    # note §5.3 "Regression values [recon, computed]", to the printed digits
+    #  "Regression values [recon, computed]", to the printed digits
     for t, (x, y, z, psi) in {
         60.0: (163.63260, 4.27350, 44.24572, 0.0564216),
         100.0: (189.70237, 6.59499, 52.80204, 1.2555510),
@@ -105,7 +105,7 @@ def test_note_regression_values():
 
 
 def test_note_extrema_on_the_approach():
-    # note §5.3: x strictly increasing; max x' = 1.585; max |x''| = 0.609; max |z'| = 0.653;
+    # : x strictly increasing; max x' = 1.585; max |x''| = 0.609; max |z'| = 0.653;
     # max |z''| = 0.450; max |psi'| = pi/20 (at T_38); max |psi''| = 0.047
     ts, eta, eta_dot, eta_ddot = dense(0.0, T38, 0.005)
     assert np.all(np.diff(eta[:, 0]) > 0)
@@ -162,7 +162,7 @@ def test_derivatives_fd_before_start():
 
 
 def test_encircle_radius_speed_and_heading():
-    # note §5.3 reconstruction of (86)-(87): radius 10 m around the vent, tangential speed
+    #  reconstruction of (86)-(87): radius 10 m around the vent, tangential speed
     # pi/2 = 1.571 m/s, z = 60.3737 + 0.1 tau, nose on the vent
     np.testing.assert_allclose(REF.vent_xy, VENT, rtol=0, atol=1e-12)
     ts, eta, eta_dot, eta_ddot = dense(T38, TF + 1e-9, 0.05)

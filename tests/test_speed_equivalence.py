@@ -1,5 +1,5 @@
 """The speed paths of filters, faults and references give the results of the plain formulation
-bit for bit (DESIGN.md §7: a performance path never changes results)."""
+bit for bit (a performance path never changes results)."""
 
 from __future__ import annotations
 
@@ -139,7 +139,7 @@ def _assert_matches(out, ref, names, scale, what):
 @pytest.mark.parametrize("kw", KERNEL_CASES)
 @pytest.mark.parametrize("batch", [(), (3,), (7, 2)])
 def test_compiled_wavelet_denoiser_matches_wavedec_waverec(kw, batch):
-    """DESIGN.md §7: the numba kernel agrees with steps 1-4 done by pywt.wavedec / waverec to round-off."""
+    """the numba kernel agrees with steps 1-4 done by pywt.wavedec / waverec to round-off."""
     rng = np.random.default_rng(len(str(kw)) + 7 * len(batch))
     ys = _hostile_signal(rng, batch, kw.get("window", 64))
     with np.errstate(invalid="ignore"):  # wrap_angle(inf) in the reference's unwrap

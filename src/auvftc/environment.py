@@ -1,4 +1,4 @@
-"""Ocean currents and external disturbances (DESIGN.md §1, the plant's environment).
+"""Ocean currents and external disturbances (docs/concepts/data-flow.md, the plant's environment).
 
 An :class:`Environment` is sampled by the simulation loop once per control
 period, at increasing times ``t``:
@@ -7,7 +7,7 @@ period, at increasing times ``t``:
 
 * ``v_c`` (..., 3) is the **inertial-frame** (NED) current velocity. The plant
   turns it into the body-frame current ν_c = [R(Θ)ᵀ v_c; 0₃] and uses the
-  relative velocity ν_r = ν − ν_c (DESIGN.md §2; [002] note §10, [000] note
+  relative velocity ν_r = ν − ν_c (docs/concepts/frames.md; [002], [000]
   §8 item 6). This module never rotates the current.
 * ``tau_d`` (..., 6) is the **body-frame** generalised disturbance force
   [X, Y, Z, K, M, N] (N, N m) added to τ in M ν̇ + … = τ + τ_d.
@@ -28,26 +28,26 @@ the scenario schema is derived from the ``__init__`` signatures. Invalid
 values raise ``ValueError`` with a one-line message that starts with the
 parameter name.
 
-Study settings (method notes in ``shared/papers/``):
+Study settings (method notes in ``docs/methods/``):
 
-* [002] Eqs. (21)–(22), note §10: Gauss–Markov current, μ = 3, ω white with
+* [002] Eqs. (21)–(22): Gauss–Markov current, μ = 3, ω white with
   mean −0.8 and variance 0.5, α_c = π/4, β_c = π/6 ->
   ``GaussMarkovCurrent(mu=3, w_mean=-0.8, w_variance=0.5, alpha=pi/4,
   beta=pi/6)``. The note's default discretisation is the per-step Euler
   reading [recon] (``noise="per_step"``); ``noise="continuous"`` is the exact
   discretisation of the continuous-time model.
-* [000] Eq. (36), note §2.5: μ = 3, ω with mean −1.5 [S?] and variance 1,
+* [000] Eq. (36): μ = 3, ω with mean −1.5 [S?] and variance 1,
   horizontal direction π/4 (from [001]) -> ``GaussMarkovCurrent(mu=3,
   w_mean=-1.5, w_variance=1, beta=pi/4)`` (α = 0 gives the note's [STD] form
   [V cos β, V sin β, 0]).
-* [003] note §2 (R7) [recon]: body force d = [10, 10, 0, 0, 0, 0] N from
+* [003] (R7) [recon]: body force d = [10, 10, 0, 0, 0, 0] N from
   t = 87 s for 0.2 s (experiment) or 3 s (Fig. 8) ->
   ``PulseDisturbance([10, 10, 0, 0, 0, 0], start=87, duration=0.2)``.
-* [004] note §2.3: τ_dη = [4 + 3 sin 0.3t, 5 sin 0.2t, 2 + 4 sin 0.1t,
+* [004] : τ_dη = [4 + 3 sin 0.3t, 5 sin 0.2t, 2 + 4 sin 0.1t,
   3 + 2 cos 0.1t, 4 cos 0.2t, 4 + cos 0.3t], body frame as printed (G22)
   [recon] -> :data:`PAPER004_SINUSOIDS` (keyword arguments of
   :class:`SinusoidalDisturbance`).
-* [004] Eq. (88) (note §2.4, numbered "(93≈)" there; reconstruction (R7)):
+* [004] Eq. (88) (numbered "(93≈)" there; reconstruction (R7)):
   the hydrothermal-plume inflow -> :class:`PlumeDisturbance` with its
   defaults.
 """
@@ -83,7 +83,7 @@ _NDOF = 6
 #: time k·dt that rounds to just below an edge still counts as on the edge.
 _T_EPS = 1e-9
 
-#: [004] note §2.3 disturbance set as ``SinusoidalDisturbance(**PAPER004_SINUSOIDS)``:
+#: [004] disturbance set as ``SinusoidalDisturbance(**PAPER004_SINUSOIDS)``:
 #: cos(x) = sin(x + π/2).
 PAPER004_SINUSOIDS: dict[str, list[float]] = {
     "offset": [4.0, 0.0, 2.0, 3.0, 0.0, 4.0],
@@ -255,7 +255,7 @@ class ConstantCurrent(_Stateless):
     * ``beta`` (β_c, Fossen's "sideslip" angle of the current): the angle out of
       the x–z plane towards +y. With α = 0 it is the horizontal direction the
       current flows towards, measured from north (x) towards east (y):
-      β = 0 -> [V, 0, 0], β = π/2 -> [0, V, 0]. [000] note §2.5 writes this
+      β = 0 -> [V, 0, 0], β = π/2 -> [0, V, 0]. [000] writes this
       horizontal case as [V cos β_c, V sin β_c, 0].
     * ``alpha`` (α_c, Fossen's "angle of attack" of the current): the rotation
       of the direction within the x–z plane towards +z (down):
@@ -299,8 +299,8 @@ class GaussMarkovCurrent:
         V̇_c + μ V_c = ω,      v_c = V_c [cos α cos β, sin β, sin α cos β]   ([002] Eq. (21))
 
     The direction convention is that of :class:`ConstantCurrent`. Two readings
-    of the noise ω (both notes leave the discretisation open: [002] note §10,
-    [000] note §2.5 and §8 item 7):
+    of the noise ω (both notes leave the discretisation open: [002],
+    [000]):
 
     * ``noise="continuous"`` (default): ω is continuous-time white noise with
       mean ``w_mean`` and intensity (two-sided power spectral density)
@@ -319,7 +319,7 @@ class GaussMarkovCurrent:
       likely implementation.
 
     Optional clamping ``v_min ≤ V_c ≤ v_max`` (Fossen's saturation of the
-    current amplitude, [000] note §2.5 [STD]) is applied after every update;
+    current amplitude, [000], [STD]) is applied after every update;
     with clamping the "continuous" statistics are no longer exact.
 
     Optional slowly varying direction [recon; not in the papers]: with
@@ -534,7 +534,7 @@ class GaussMarkovCurrent:
 
 
 class SinusoidalDisturbance(_Stateless):
-    """Per-DOF offset plus a sum of k sinusoids ([004] note §2.3).
+    """Per-DOF offset plus a sum of k sinusoids ([004]).
 
         τ_i(t) = offset_i + Σ_{j=1..k} amplitude_{ji} sin(omega_{ji} t + phase_{ji}),  i = 1..6
 
@@ -610,7 +610,7 @@ class SinusoidalDisturbance(_Stateless):
 
 
 class PulseDisturbance(_Stateless):
-    """Rectangular body-frame force pulse ([003] note §2, reconstruction (R7)).
+    """Rectangular body-frame force pulse ([003], reconstruction (R7)).
 
         τ_d(t) = force  for start ≤ t < start + duration,   0 otherwise
 
@@ -663,7 +663,7 @@ class PulseDisturbance(_Stateless):
 
 
 class PlumeDisturbance(_Stateless):
-    """Hydrothermal-plume inflow force near a vent ([004] Eq. (88); note §2.4, reconstruction (R7)).
+    """Hydrothermal-plume inflow force near a vent ([004] Eq. (88), reconstruction (R7)).
 
     [004] prints τ_df = F_df J(η) (D − L₁)/D for L₁ ≤ D, with
     L₁ = sqrt((x_c − x)² + (y_c − y)² + (z_c − z)²), "modeled on the
@@ -676,7 +676,7 @@ class PlumeDisturbance(_Stateless):
     mapped to the body as τ_df = J(η)ᵀ [f_n; 0₃] = [R(Θ)ᵀ f_n; 0₃]. It acts
     only when L₁ ≤ D **and** the vehicle is above the vent ("only … when
     sailing above the vent" [seed]), i.e. z ≥ z_c in the paper's numbers,
-    whose z axis points **up** (note §1.1, G21). The magnitude falls linearly
+    whose z axis points **up**. The magnitude falls linearly
     from F_df at the vent to 0 at L₁ = D, so the force is continuous at the
     boundary; on the vent axis (n_h undefined) it is zero.
 
@@ -876,7 +876,7 @@ class TabulatedDisturbance(_Stateless):
 
 
 class Environment:
-    """Current plus a sum of disturbances, sampled once per control period (DESIGN.md §1).
+    """Current plus a sum of disturbances, sampled once per control period (docs/concepts/data-flow.md).
 
         v_c = current.sample(t, eta)                  (inertial, (..., 3); 0 without a current)
         τ_d = Σ_j disturbances[j].sample(t, eta)      (body, (..., 6); 0 without disturbances)

@@ -1,7 +1,7 @@
 """Causal measurement filters: wavelet denoising, moving average, low-pass.
 
-A filter sits between the sensors and the controller/observer (DESIGN.md
-§1): ``y_f = filt(y)`` is called once per control sample with the newest
+A filter sits between the sensors and the controller/observer
+(docs/concepts/data-flow.md): ``y_f = filt(y)`` is called once per control sample with the newest
 measurement ``y`` of shape ``(..., n)`` and returns the filtered sample of the
 same shape. Every filter is causal: its output at sample k depends only on
 samples 0..k. ``reset()`` forgets the history; the batch shape and width of
@@ -82,7 +82,7 @@ def _median_time(a: np.ndarray) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------
-# Compiled path of WaveletDenoiser (numba, DESIGN.md §7)
+# Compiled path of WaveletDenoiser (numba)
 # --------------------------------------------------------------------------
 #
 # The kernel computes the last reconstructed sample of steps 1-4 of WaveletDenoiser for every
@@ -833,7 +833,7 @@ class WaveletDenoiser(_Buffered):
             self._wavelet, self.window, self.level, mode, self._read_plan(), threshold == "soft", self._root
         )
 
-    # Implementation notes (speed, DESIGN.md §7; the result is bit-identical to steps 1-4 with
+    # Implementation notes (speed; the result is bit-identical to steps 1-4 with
     # pywt.wavedec / pywt.waverec on the (..., N, n) history, except possibly the sign bit of a
     # NaN output, e.g. from an inf input, which numpy's vector and scalar loops may propagate
     # differently; tests/test_speed_equivalence.py checks this against that reference):

@@ -1,6 +1,6 @@
 """Tracking and effort metrics on sampled time series.
 
-All functions are pure and vectorised (DESIGN.md §2):
+All functions are pure and vectorised (docs/concepts/frames.md):
 
 * ``t`` has shape ``(T,)``, strictly increasing, uniform or not;
 * a signal (tracking error ``e`` or command ``u``) has shape ``(..., T, n)``:
@@ -459,7 +459,7 @@ def summarize_reference(t, e, u=None, *, dofs_names, t_start=0.0, tol=0.01, vali
 
 
 # --------------------------------------------------------------------------
-# compiled summary (DESIGN.md §7): every metric of `summarize` in one pass per run
+# compiled summary: every metric of `summarize` in one pass per run
 # --------------------------------------------------------------------------
 
 

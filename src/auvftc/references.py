@@ -3,20 +3,20 @@
 A reference is a callable ``ref(t) -> RefSample(eta, eta_dot, eta_ddot)`` that
 returns the desired pose and its first two time derivatives in the full 6-DOF
 inertial coordinates eta = [x, y, z, phi, theta, psi] (NED, SI units, radians;
-DESIGN.md §2). DOFs that a reference does not drive are zero. All derivatives
+docs/concepts/frames.md). DOFs that a reference does not drive are zero. All derivatives
 are analytic (closed form, spline derivative polynomials, or the prefilter's
 own ODE), never finite differences.
 
-Batching (DESIGN.md §2): ``t`` is a scalar time, but every parameter may carry
+Batching (docs/concepts/frames.md): ``t`` is a scalar time, but every parameter may carry
 leading batch dimensions, and the outputs have shape ``broadcast(batch, (6,))``.
 One reference object can therefore describe hundreds of Monte Carlo runs.
 
-Trajectories of the five studies (method notes in ``shared/papers/``):
+Trajectories of the five studies (method notes in ``docs/methods/``):
 
-* [000] Eq. (40), note §6.3: figure-8 ``x_d = 2 sin(0.5 t)``,
+* [000] Eq. (40): figure-8 ``x_d = 2 sin(0.5 t)``,
   ``y_d = -2 cos(0.25 t)``, ``psi_d = 0.1 t`` -> :class:`FigureEight` with its
   defaults.
-* [001] Eq. (47), note §6: the printed expressions are lost; the note's
+* [001] Eq. (47); the note's
   candidate is [000] Eq. (40) (the :class:`FigureEight` defaults). Its
   placeholder alternative ``x_d = 2 sin(0.2 t)``, ``y_d = 2 sin(0.1 t)``,
   ``psi_d = atan2(y_d', x_d')`` is ``FigureEight(wx=0.2, wy=0.1,
@@ -29,7 +29,7 @@ Trajectories of the five studies (method notes in ``shared/papers/``):
 * [003] §5: ``x_r = 0.6 sin(t/20) + 1.2``, ``y_r = 0.4 cos(t/20) + 1.2``,
   ``z_r = 0.0025 t + 0.5``, angles zero -> :class:`Sinusoid` (the cosine is a
   sine with phase pi/2).
-* [004] (81)-(87), note §5.3: the TAG hydrothermal-field survey, a spline
+* [004] (81)-(87): the TAG hydrothermal-field survey, a spline
   approach through the note's reconstructed 38-point table (splines in time
   for x and yaw, splines *in x* for y and z, chain rule through ``x(t)``) on
   [0, 120] s, then an encircle of the vent (radius 10 m, pi/20 rad/s, climbing
@@ -84,7 +84,7 @@ class RefSample(NamedTuple):
 
 @runtime_checkable
 class Reference(Protocol):
-    """A desired trajectory ``t -> (eta_d, eta_d', eta_d'')`` (DESIGN.md §4).
+    """A desired trajectory ``t -> (eta_d, eta_d', eta_d'')`` (docs/concepts/data-flow.md).
 
     ``t`` is a python float (scalar time, s). The returned arrays have shape
     ``broadcast(batch, (6,))`` where ``batch`` comes from the parameters.
@@ -186,7 +186,7 @@ class SetPoint:
     """Constant desired pose: eta_d(t) = eta, eta_d' = eta_d'' = 0.
 
     Used for regulation tasks, e.g. the yaw step of [001] Eq. (42) (placeholder
-    value, note §5).
+    value).
 
     Parameters
     ----------
@@ -305,9 +305,9 @@ class FigureEight:
     psi_d(t) = yaw0 + yaw_rate t                    (heading="rate")
     psi_d(t) = wrap(yaw0 + atan2(y_d', x_d'))       (heading="tangent")
 
-    The defaults are [000] Eq. (40) (note §6.3): ``x_d = 2 sin(0.5 t)``,
+    The defaults are [000] Eq. (40): ``x_d = 2 sin(0.5 t)``,
     ``y_d = -2 cos(0.25 t)``, ``psi_d = 0.1 t``; this is also the note's
-    candidate for the lost [001] Eq. (47) (note §6). The [001] placeholder
+    candidate for the lost [001] Eq. (47). The [001] placeholder
     alternative starting at the origin, ``x_d = 2 sin(0.2 t)``,
     ``y_d = 2 sin(0.1 t)``, ``psi_d = atan2(y_d', x_d')``, is
     ``FigureEight(wx=0.2, wy=0.1, phase_y=pi/2, heading="tangent")``.
@@ -517,13 +517,13 @@ class Waypoints:
 # [004] hydrothermal-field survey
 # --------------------------------------------------------------------------
 
-# [004] note §5.3, "Reconstruction of the 38 points" [recon]: a synthetic table.
+# [004] "Reconstruction of the 38 points" [recon]: a synthetic table.
 # The seed gives only the start P_1 = (125.623, 0, 35.729) m, the end point
 # P_335 = (210.54724, 9.00057, 60.3737) m (= P_38 here), the vent
 # (x_c, y_c) = (210.54724, 19.00057) m and the character of the path; the other
 # 36 points, every T_j (T_38 = 120 s) and every Yaw_j are the note's
-# reconstruction (note §7 G7). Copied exactly as tabulated ("The table is
-# authoritative"). Z_j is the paper's up-positive z (note §1.1), unchanged.
+# reconstruction. Copied exactly as tabulated ("The table is
+# authoritative"). Z_j is the paper's up-positive z, unchanged.
 # Columns: T_j (s), X_j (m), Y_j (m), Z_j (m), Yaw_j (rad); the comment is j.
 HYDROTHERMAL_SURVEY_POINTS: tuple[tuple[float, float, float, float, float], ...] = (
     (0.00, 125.62300, 0.00000, 35.7290, 0.000000),  # 1
@@ -615,7 +615,7 @@ class _CubicEval:
 class HydrothermalSurvey:
     """[004] TAG hydrothermal-field survey: spline approach, then encircle the vent.
 
-    **Approach**, T_1 <= t < T_N ([004] (81)-(85), note §5.3; N = 38 points
+    **Approach**, T_1 <= t < T_N ([004] (81)-(85); N = 38 points
     P_j = (X_j, Y_j, Z_j) @ T_j with yaw Yaw_j, default
     :data:`HYDROTHERMAL_SURVEY_POINTS`, T_1 = 0, T_38 = 120 s)::
 
@@ -631,7 +631,7 @@ class HydrothermalSurvey:
 
         y_d'  = Sy'(x) x_d',   y_d'' = Sy''(x) x_d'^2 + Sy'(x) x_d''   (same for z)
 
-    Spline end conditions [recon, note §5.3], written with the encircle
+    Spline end conditions [recon], written with the encircle
     parameters so that the junction stays C1 for any of them (the note's
     numbers are the defaults): Sx clamped, x_d'(T_1) = 0 (start from rest) and
     x_d'(T_N) = encircle_rate * radius (= pi/2); Sy not-a-knot at X_1 and
@@ -640,8 +640,8 @@ class HydrothermalSurvey:
     clamped, psi_d'(T_1) = 0 and psi_d'(T_N) = encircle_rate (= pi/20).
 
     **Encircle**, t >= T_N, local time tau = t - T_N ((86)-(87) as
-    reconstructed in note §5.3 [recon]: the printed (86) disagrees with P_335
-    and reverses x_d' at the junction, note §7 G8)::
+    reconstructed in  [recon]: the printed (86) disagrees with P_335
+    and reverses x_d' at the junction)::
 
         x_d = x_c + r sin(w tau),   y_d = y_c - r cos(w tau),   z_d = Z_N + c tau
         psi_d = Yaw_N + w tau,      phi_d = theta_d = 0
@@ -663,11 +663,11 @@ class HydrothermalSurvey:
     eta_d'' is not, as in the paper: the reference is only C1 there. Before
     T_1 the start pose (P_1, Yaw_1) is held with zero rates, also C1 at T_1
     (every rate vanishes there; eta_d'' jumps). The note defines the reference
-    on [T_1, t_final] = [0, 200] s (two full laps, rising 8 m, note §5.2-5.3);
+    on [T_1, t_final] = [0, 200] s (two full laps, rising 8 m);
     after ``t_final`` the encircle is continued unchanged (a choice, so that a
     run past ``t_final`` sees no velocity jump).
 
-    **Conventions.** eta_d[2] is the paper's up-positive z (note §1.1, §7 G21),
+    **Conventions.** eta_d[2] is the paper's up-positive z,
     kept unchanged rather than converted to NED depth. psi_d is not wrapped
     (it reaches pi/2 + 4 pi at 200 s); use wrapped heading errors. The
     reference is not batched: the outputs have shape (6,). All derivatives are
@@ -677,7 +677,7 @@ class HydrothermalSurvey:
     ----------
     points : array_like, shape (N, 5), optional
         Rows (T_j, X_j, Y_j, Z_j, Yaw_j) in s, m, m, m, rad. Default
-        :data:`HYDROTHERMAL_SURVEY_POINTS` (note §5.3). N >= 4; T and X
+        :data:`HYDROTHERMAL_SURVEY_POINTS`. N >= 4; T and X
         strictly increasing, and x_d(t) must not decrease on [T_1, T_N].
     radius : float, optional
         Encircle radius r around the vent (m), > 0. Default 10.0.
@@ -688,7 +688,7 @@ class HydrothermalSurvey:
         Rate c of z_d during the encircle (m/s, up-positive). Default 0.1.
     t_final : float, optional
         End of the survey (s), >= T_N; sets :attr:`duration` and :attr:`laps`
-        only. Default 200.0 (note §5.2).
+        only. Default 200.0.
 
     Attributes
     ----------
@@ -888,7 +888,7 @@ class ReferenceModel:
     eta0 : array_like, shape (..., 6), optional
         Initial eta_R(t0). Default ``inner(t0).eta`` (start on the reference).
     eta_dot0 : array_like, shape (..., 6), optional
-        Initial eta_R'(t0). Default zero (start at rest, [001] note §6 (46)).
+        Initial eta_R'(t0). Default zero (start at rest, [001] (46)).
     t0 : float, optional
         Initial time (s). Default 0.
     hold : {"foh", "zoh"}, optional

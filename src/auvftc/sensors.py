@@ -1,6 +1,6 @@
 """Sensors: what is measured, measurement noise, sensor faults.
 
-Data flow (DESIGN.md §1): plant state (eta, nu) -> :class:`SensorSuite`
+Data flow (docs/concepts/data-flow.md): plant state (eta, nu) -> :class:`SensorSuite`
 (faults, noise, sample-and-hold) -> measurement y -> [filter] -> controller /
 observer. A measurement vector always has the 12 channels, in this order::
 
@@ -79,7 +79,7 @@ rate does not change the other sensors' noise. With one generator per run
 (a list, for a batch ``(B,)``), run i's streams derive from generator i only,
 so a run gets the same noise alone or inside any batch.
 
-Batching (DESIGN.md §2): the state arrays ``eta``, ``nu`` have shape
+Batching (docs/concepts/frames.md): the state arrays ``eta``, ``nu`` have shape
 ``(..., 6)``; noise parameters may be scalars, per-channel ``(3,)`` or
 batched ``(..., 3)`` arrays; measurements have shape ``batch + (12,)`` with
 ``batch = broadcast(batch_shape, parameter batch shapes)``. Each batch

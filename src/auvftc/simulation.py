@@ -1,4 +1,4 @@
-"""The closed loop of DESIGN.md §1: reference → feedback → controller → actuators → plant.
+"""The closed loop of docs/concepts/data-flow.md: reference → feedback → controller → actuators → plant.
 
 One control period of length dt_control, for k = 0 … N−1 (t_k = k·dt_control):
 
@@ -95,7 +95,7 @@ class DivergenceLimits:
 
 
 class Actuators:
-    """Thruster faults and saturation in the plant (DESIGN.md §1; order documented in `faults.py`).
+    """Thruster faults and saturation in the plant (docs/concepts/data-flow.md; order documented in `faults.py`).
 
     u_applied = Φ_after(t, sat(Φ_before(t, u_cmd))): faults whose class sets
     ``before_saturation`` (seed 004's actuator model, eqs. 3–7: the fault acts on

@@ -1,6 +1,6 @@
 """Per-run random streams: batched draws whose values do not depend on the batch.
 
-A Monte Carlo batch simulates B runs at once (DESIGN.md §6). For run i to see the
+A Monte Carlo batch simulates B runs at once (docs/concepts/batching.md). For run i to see the
 same noise whether it is simulated alone or inside any batch, each run owns its
 generator and every random quantity of run i is drawn from that generator only.
 Drawing B small arrays per control step would cost a Python call per run, so

@@ -22,8 +22,8 @@ from auvftc.rotations import body_to_inertial, jacobian, jacobian_dot
 from auvftc.simulation import Actuators, Feedback, Timing, run_loop
 from auvftc.vehicle import load_vehicle
 
-DT = 0.001  # note 004 §5.2: 1 ms control period
-ETA0 = np.array([126.0, 0.0, 35.0, 0.0, 0.0, 0.0])  # note §5.1 initial state (seed)
+DT = 0.001  # : 1 ms control period
+ETA0 = np.array([126.0, 0.0, 35.0, 0.0, 0.0, 0.0])  #  initial state (seed)
 LIMITS = np.array([600.0, 500.0, 500.0, 150.0, 150.0, 150.0])  # (R5)
 
 
@@ -53,7 +53,7 @@ def _fb(eta, nu, H=None):
 def _paper_law(v, eta, nu, ref, xi, a_hat, H, k_A=0.1):
     """τ_n of eqs. (72)–(75) written in the paper's own matrices from the body-frame model (not inverse_dynamics).
 
-    F(x1, x2) = J̇J⁻¹x2 − JM̂⁻¹(Ĉυ + D̂υ + ĝ) (eq. 20, note §1.3); τ₁ of (73) with Ḟ(e₃) = F'(e₃)e₄;
+    F(x1, x2) = J̇J⁻¹x2 − JM̂⁻¹(Ĉυ + D̂υ + ĝ) (eq. 20); τ₁ of (73) with Ḟ(e₃) = F'(e₃)e₄;
     τ₂ = ẑ₂; τ₃ of (75) with ε₂ = 1/(1 − k_A).
     """
     b3, b4 = np.array(TABLE_1["beta_3"]), np.array(TABLE_1["beta_4"])
@@ -163,7 +163,7 @@ def test_tau3_is_inward_continuous_and_zero_in_the_dead_zone():
     d /= np.linalg.norm(d)
     for r in (eps2 * (1 - 1e-9), eps2 * (1 + 1e-9)):
         assert np.linalg.norm(tau3_acceleration(r * d, a_hat, k_A, eps2)) < 1e-8
-    # with a small ε₂ the paper's printed law points outward just outside the dead zone (note §4.3, G16)
+    # with a small ε₂ the paper's printed law points outward just outside the dead zone
     assert np.dot(0.1 * d, tau3_acceleration(0.1 * d, a_hat, k_A, 0.01)) > 0
     # batch dims: â per run
     np.testing.assert_allclose(tau3_acceleration(np.stack([3 * d, 3 * d]), np.array([1.0, 2.0]), k_A, eps2)[1],

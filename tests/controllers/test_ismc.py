@@ -14,7 +14,7 @@ from auvftc.rotations import body_to_inertial, jacobian, jacobian_dot, wrap_angl
 from auvftc.simulation import Actuators, Feedback, Timing, run_loop
 from auvftc.vehicle import load_vehicle
 
-DT = 0.1  # seed 003 control sampling interval (note §5)
+DT = 0.1  # seed 003 control sampling interval
 REF_003 = Sinusoid(  # note 003 §5: x_r = 0.6 sin(t/20) + 1.2, y_r = 0.4 cos(t/20) + 1.2, z_r = 0.0025 t + 0.5
     offset=[1.2, 1.2, 0.5, 0, 0, 0], rate=[0, 0, 0.0025, 0, 0, 0], amplitude=[0.6, 0.4, 0, 0, 0, 0],
     omega=[1 / 20, 1 / 20, 0, 0, 0, 0], phase=[0, np.pi / 2, 0, 0, 0, 0],
@@ -106,7 +106,7 @@ def run(v, ctrl, eta0, duration=130.0, dt=DT, substeps=10, environment=None, sat
 
 def test_closed_loop_tracks_the_003_reference_nominal_true_state(robot):
     v = robot
-    res = run(v, ESOIntegralSMC(v, DT), REF_003(0.0).eta)  # η(0) = η_r(0), ν(0) = 0 (note §5)
+    res = run(v, ESOIntegralSMC(v, DT), REF_003(0.0).eta)  # η(0) = η_r(0), ν(0) = 0
     assert res.status == "ok"
     e = res.tracking_error()
     steady = res.t >= 30.0
@@ -119,7 +119,7 @@ def test_closed_loop_tracks_the_003_reference_nominal_true_state(robot):
 
 
 def test_error_follows_the_sliding_surface_second_order_response(robot):
-    """On s ≡ 0 each channel obeys K_d ë + K_p ė + K_i e = 0 (note 003 §4, eq. 46), from an initial offset.
+    """On s ≡ 0 each channel obeys K_d ë + K_p ė + K_i e = 0, from an initial offset.
 
     Nominal plant, true state, no saturation, dt = 0.01 s so the continuous-time prediction applies.
     """

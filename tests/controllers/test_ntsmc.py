@@ -110,7 +110,7 @@ def nominal_s_dot(v, fb, ref, u):
 @pytest.mark.parametrize("reaching", ["adaptive", "exponential"])
 @pytest.mark.parametrize("paper_u1", [True, False])
 def test_nominal_plant_realises_the_commanded_reaching_law(rov, reaching, paper_u1):
-    """ρ̂ = 0: ṡ = ℓ(s) − λ₁z₁ with the printed u₁ (note §16.7), ṡ = ℓ(s) with the exact one."""
+    """ρ̂ = 0: ṡ = ℓ(s) − λ₁z₁ with the printed u₁, ṡ = ℓ(s) with the exact one."""
     rng = np.random.default_rng(2)
     for _ in range(5):
         ref = REF_002(rng.uniform(0, 60))

@@ -181,7 +181,7 @@ def test_literal_eq13_equals_unit_vector_form_R11():
 # --------------------------------------------------------------------------- known answers
 @pytest.mark.parametrize("w0", [1.5, 3.0])
 def test_linear_eso_transient_is_the_triple_pole_solution(w0):
-    """H = 0.4 appears at t = 0 with Ĥ(0) = 0: X̃(t) = expm((A − κC) t) [0, 0, −0.4] (note §3.3 hook 3)."""
+    """H = 0.4 appears at t = 0 with Ĥ(0) = 0: X̃(t) = expm((A − κC) t) [0, 0, −0.4]."""
     obs = AdaptiveMIMOESO(yaw_vehicle(), DT, w0=w0, adaptive=False)
     truth = ExactYaw(H0=0.4, r0=0.1)
     t, err, _ = run_yaw(obs, truth, T=8.0, u_fun=lambda t: -0.4)

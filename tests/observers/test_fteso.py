@@ -173,7 +173,7 @@ def test_two_steps_are_eqs_25_to_27_by_hand(scaling):
 # ------------------------------------------------------------- convergence, known answers
 @pytest.mark.parametrize("scaling", ["printed", "proof"])
 def test_double_integrator_constant_disturbance(scaling):
-    """ψ̈ = u + 0.5 with a known u: ẑ2 → 0.5 and η̇̂ → ψ̇ (note §3.3 test hook 1)."""
+    """ψ̈ = u + 0.5 with a known u: ẑ2 → 0.5 and η̇̂ → ψ̇."""
     h = 0.01
     obs = AdaptiveFiniteTimeESO(DI, h, gain_scaling=scaling)
     t, r, d, ests, _ = simulate_yaw(obs, h, 10.0, lambda t: np.sin(0.5 * t), lambda t: 0.5, r0=0.3)
@@ -302,7 +302,7 @@ def test_reaches_tolerance_band_faster_than_linear_eso(scaling):
 
 
 def test_adaptive_gain_law_27():
-    """Ṙ = k while ‖e1‖ ≥ ε0, 0 otherwise (note §3.3 test hook 2); R non-decreasing; R_max caps it."""
+    """Ṙ = k while ‖e1‖ ≥ ε0, 0 otherwise; R non-decreasing; R_max caps it."""
     h, k, eps0 = 0.01, 0.09, 1e-5
     # (i) exact model, no disturbance, coasting at constant speed: e1 = 0 up to round-off, which the
     # Euler step of sig^β1 amplifies to a limit cycle of order (h ρ1)^(1/(1−β1)) = 2e-7, below ε0: R stays at R0

@@ -26,7 +26,7 @@ from auvftc.vehicle import VehicleModel, load_vehicle
 
 from _known_systems import check_batch_equals_singles, double_integrator, damped_yaw, pose, cmd, di_truth, damped_truth, M_Y, DL_Y, DQ_Y  # noqa: E402
 
-T2, L1, L2, A, B, C = 1.0, 2.5, -0.222, 0.5, 2.5, 0.1  # the defaults (seed 001 §IV; roles per note §7)
+T2, L1, L2, A, B, C = 1.0, 2.5, -0.222, 0.5, 2.5, 0.1  # the defaults (seed 001 §IV; roles as reconstructed)
 
 
 def run_observer(obs, psi, u, h):
@@ -78,7 +78,7 @@ def test_default_gains_and_the_error_matrix_of_eq_11():
     assert (obs.a, obs.b.tolist(), obs.c.tolist(), obs.boundary_layer) == (0.5, [2.5] * 3, [0.1] * 3, None)
     assert obs.disturbance_kind is None
     eig = np.linalg.eigvals(obs.error_matrix)
-    # note 001 §3 [check]: A_o = [[T₂ − L₁, I], [−(T₂² + L₂), −T₂]] has eigenvalues −1.25 ± 0.846j
+    #  [check]: A_o = [[T₂ − L₁, I], [−(T₂² + L₂), −T₂]] has eigenvalues −1.25 ± 0.846j
     np.testing.assert_allclose(np.sort(eig.real), -1.25, atol=1e-12)
     np.testing.assert_allclose(np.sort(np.abs(eig.imag)), math.sqrt(2.278 - 1.25**2), rtol=1e-12)
     np.testing.assert_allclose(np.abs(eig.imag), 0.846, atol=1e-3)

@@ -1,7 +1,7 @@
 """The numba plant kernel (vehicle/kernel.py) against its readable NumPy reference.
 
 The reference is VehicleModel.kinematics + VehicleModel.acceleration with the body-frame
-current VehicleModel.current_body, integrated by a plain NumPy RK4 written here (DESIGN.md §7:
+current VehicleModel.current_body, integrated by a plain NumPy RK4 written here (
 a compiled kernel must agree with the NumPy functions to round-off on random states).
 """
 

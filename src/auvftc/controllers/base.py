@@ -57,7 +57,7 @@ def inverse_dynamics(vehicle: VehicleModel, eta: np.ndarray, eta_dot: np.ndarray
 
         τ_η = M̂_η η̈ + Ĉ_η η̇ + D̂_η η̇ + ĝ_η (+ extra),   τ = J_sᵀ τ_η
 
-    (DESIGN.md §2: M_η η̈ + C_η η̇ + D_η η̇ + g_η = J⁻ᵀ τ). The one inverse-dynamics
+    (docs/concepts/frames.md: M_η η̈ + C_η η̇ + D_η η̇ + g_η = J⁻ᵀ τ). The one inverse-dynamics
     implementation every model-based controller uses; `extra` (..., n) is an
     inertial-frame force added to τ_η (e.g. a robust or compensation term that a
     paper writes in force units). η, η̇ are 6-vectors (..., 6), η̈ is (..., n).

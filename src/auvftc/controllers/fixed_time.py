@@ -4,7 +4,7 @@ Seed 004: G. Chen, Y. Liu, Z. Zhang, Y. Xu, "Adaptive Disturbance-Observer-Based
 Continuous Sliding Mode Control for Small Autonomous Underwater Vehicles in the
 Trans-Atlantic Geotraverse Hydrothermal Field with Trajectory Modeling Based on the
 Path", J. Mar. Sci. Eng. 10(6):721, 2022 — method note
-``shared/papers/004-fixed-time-fteso-smc.md`` §4 (eqs. 55–76), Table 1 (§5.1), §7.
+``docs/methods/fixed-time-fteso.md`` (eqs. 55–76), Table 1 (§5.1), §7.
 Tags [seed] / [recon] are the note's.
 
 The FTFTARSMC law as a composition of the sliding-mode parts (`controllers.sliding`):
@@ -15,7 +15,7 @@ The FTFTARSMC law as a composition of the sliding-mode parts (`controllers.slidi
   is Remark 4's (69) (G19). Its gain is 1 and its drift is
   ṡ₀ = (β₃F'(e₃) + r₂β₄|e₃|^{r₂−1} + 2β₄) e₄, the Ḟ and power terms of τ₁;
 * reaching law — `BiPowerFixedTime`, the −k₃ sig^λ₁(s) − k₄ sig^λ₂(s) of τ₁ (eq. 73;
-  s^λ read as sig^λ(s), note §0);
+  s^λ read as sig^λ(s));
 * ADS compensation +k₅ξ in τ₁, with the auxiliary dynamic system (70)–(71) (`ads_h`,
   `ads_c`, `ads_rate`), ξ(0) = 0 [recon, G13];
 * observer compensation τ₂ = ẑ₂ (74): ``feedback.disturbance``, the FTESO's estimate
@@ -29,10 +29,10 @@ The FTFTARSMC law as a composition of the sliding-mode parts (`controllers.slidi
       ṡ* = −k₃ sig^λ₁(s) − k₄ sig^λ₂(s) + k₅ξ + a₃,     Ĥ = ẑ₂,
 
   i.e. τ_n = J_sᵀ(M̂_η η̈* + Ĉ_η η̇ + D̂_η η̇ + ĝ_η) with η̈* = η̈_d + ṡ* − ṡ₀ − ẑ₂
-  (F(x₁, x₂) of eq. 20 is the nominal drift of η̈, note §1.3 / G5). Then allocation
+  (F(x₁, x₂) of eq. 20 is the nominal drift of η̈). Then allocation
   (B = I for the 004 vehicle: u = τ_n).
 
-Closed loop on the nominal model (note §4.3 [recon, algebra]), ‖s‖ > ε₂:
+Closed loop on the nominal model, ‖s‖ > ε₂:
 
     ṡ = −k₃ sig^λ₁(s) − k₄ sig^λ₂(s) + k₅ξ + (D − ẑ₂) + JM̂⁻¹Δτ + â[(k_A − 1) + 1/‖s‖] s/‖s‖.
 
@@ -42,22 +42,21 @@ Reconstructions and departures (each labelled as in the note):
   uses the controller-side saturation excess Δτ̂ = B_s(sat(u) − u) (= sat(τ_n) − τ_n for
   the generalized-force actuator B = I), via ``vehicle.thrusters.saturate``. It is
   exactly 0 whenever no command saturates, so ξ stays exactly 0 then.
-* **signs** of (70), (71), (73), (75) restored as in note §4.2–4.3 [recon]; ĥ = 0.5 + 0.5 sin L
+* **signs** of (70), (71), (73), (75) restored as in  [recon]; ĥ = 0.5 + 0.5 sin L
   (G15, the only continuous choice).
 * **ε₂ = 1/(1 − k_A)** by default (G16, [recon]): the only value for which τ₃ is continuous
   at ‖s‖ = ε₂ and never points outward (s·a₃ ≤ 0); needs k_A < 1 (Table 1: 0.1), else
   ``epsilon_2`` must be given.
-* â(0) = 1 (G13 [recon]); ξ, â advanced by forward Euler once per control period
-  (note §5.2), evaluated at this step's s and Δτ̂.
-* **ADS step safeguard (departure, note §4.2 "limit the per-step radial decrement to
-  ‖ξ‖")**: the h-term of one Euler step is dt·h = γξ with γ = dt c ĥ/‖ξ‖²; with
+* â(0) = 1 (G13 [recon]); ξ, â advanced by forward Euler once per control period,
+  evaluated at this step's s and Δτ̂.
+* **ADS step safeguard (departure: limit the per-step radial decrement to ‖ξ‖)**: the h-term of one Euler step is dt·h = γξ with γ = dt c ĥ/‖ξ‖²; with
   ``ads_radial_clamp`` (default) γ is capped at 1 so that a stiff h never carries ξ
   through the origin. It changes nothing while dt·c·ĥ ≤ ‖ξ‖².
 * **Norms** ‖s‖, ‖ξ‖, ‖Δτ‖: Euclidean over the active DOFs (mixed units, as the paper).
 * ‖s‖ = 0 or ‖ξ‖ = 0 never divides: a₃ = 0 on ‖s‖ ≤ ε₂ (ε₂ > 0) and h = 0 on ‖ξ‖ < μ₁ (μ₁ > 0),
   the divisions are guarded with np.where.
 
-Comparison controllers (note §4.4): **CWA** = ``ads=False`` (no ADS state, no k₅ξ term);
+Comparison controllers: **CWA** = ``ads=False`` (no ADS state, no k₅ξ term);
 **CWO** = ``use_observer=False`` (τ₂ = 0, ``feedback.disturbance`` ignored; pair it with
 ``feedback: true-state``). With ``use_observer=True`` and a feedback without a disturbance
 estimate, τ₂ = 0 as well.
@@ -97,7 +96,7 @@ TABLE_1 = {
     "k_4": (0.3, 2e-5, 0.1, 0.01, 0.01, 0.01),
     "k_5": (0.02, 0.023, 0.0201, 0.0231, 0.019, 0.001),
 }
-"""Seed 004 Table 1 per-DOF gains (x, y, z, φ, θ, ψ), scalar × diag expanded (note §5.1)."""
+"""Seed 004 Table 1 per-DOF gains (x, y, z, φ, θ, ψ), scalar × diag expanded."""
 
 
 def _norm(x: np.ndarray) -> np.ndarray:
@@ -120,7 +119,7 @@ def ads_c(sJM: np.ndarray, delta_tau: np.ndarray, varpi, lambda_2) -> np.ndarray
 
 
 def ads_h(xi: np.ndarray, c, mu_1: float, mu_2: float) -> np.ndarray:
-    """h(ξ) of eq. (71) (note §4.2, ĥ = 0.5 + 0.5 sin L [recon, G15]), shape (..., n):
+    """h(ξ) of eq. (71), shape (..., n):
 
         h = 0                   for ‖ξ‖ < μ₁
         h = c ĥ(ξ) ξ/‖ξ‖²        for μ₁ ≤ ‖ξ‖ ≤ μ₂,   ĥ = ½ + ½ sin L,  L = (π/2)(2‖ξ‖ − μ₁ − μ₂)/(μ₂ − μ₁)
@@ -146,7 +145,7 @@ def ads_rate(xi: np.ndarray, delta_tau: np.ndarray, c, k_1, k_2, lambda_1: float
 
 
 def tau3_acceleration(s: np.ndarray, a_hat, k_A: float, epsilon_2: float) -> np.ndarray:
-    """a₃ = JM̂⁻¹τ₃ of eq. (75) (signs restored, note §4.3), shape (..., n):
+    """a₃ = JM̂⁻¹τ₃ of eq. (75) (signs restored), shape (..., n):
 
         a₃ = 0                                          for ‖s‖ ≤ ε₂
         a₃ = â[(k_A − 1) s/‖s‖ + s/‖s‖²]                 for ‖s‖ > ε₂
@@ -164,7 +163,7 @@ def tau3_acceleration(s: np.ndarray, a_hat, k_A: float, epsilon_2: float) -> np.
 
 def theorem3_conditions(k_2, k_3, k_4, k_5, lambda_1: float, lambda_2: float, k_A: float, varpi: float,
                         n: int = 6) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """Theorem 3's gain conditions and the text's side conditions (note §4.3, G17): {name: (left, right)}.
+    """Theorem 3's gain conditions and the text's side conditions: {name: (left, right)}.
 
     Each holds iff left > right (λ over the last axis, batch dims kept):
 

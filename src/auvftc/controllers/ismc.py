@@ -1,4 +1,4 @@
-"""ESO-based integral sliding-mode control with adaptive switching gain — seed 003 (note 003 §4).
+"""ESO-based integral sliding-mode control with adaptive switching gain — seed 003.
 
 Seed 003, "Extended State Observer-Based Integral Sliding Mode Control for an
 Underwater Robot with Unknown Disturbances and Uncertain Nonlinearities", eqs. (27)–(36),
@@ -19,7 +19,7 @@ With U = U_eq + U_sw (eq. 36), eqs. (32) + (34) are, in the note's implementable
     U = L⁻¹ M* J(y)⁻¹ { η̈_r − φ̂_c − x̂₃ − K_d⁻¹ [K_p ê + K_i e + K_s s + (K_sw + λ_max(K_d) ρ̂₁) sgn(s)] }
 
 with φ̂_c = −C_η η̇̂ − D_η η̇̂ − G_η, the paper's drift (eq. 9) at (y, ν̂). Seed 003's M_η is the input
-matrix J M*⁻¹, not Fossen's (note §1.4), so (M_η L)⁻¹ = L⁻¹ J^T M^F_η and the braces
+matrix J M*⁻¹, not Fossen's, so (M_η L)⁻¹ = L⁻¹ J^T M^F_η and the braces
 are exactly the η̈* of `sliding.equivalent_acceleration` (gain K_d, drift
 K_p ê + K_i e): U = L⁻¹ J^T (M^F_η η̈* + C^F_η η̇̂ + D^F_η η̇̂ + g^F_η), i.e.
 `inverse_dynamics` followed by the allocation (L⁻¹ = B⁺ for the square L).
@@ -35,7 +35,7 @@ Departures: ``switching="saturation"`` (or ``"tanh"``) with ``boundary_layer`` �
 replaces sgn(s) by sat(s/Φ) (tanh(s/Φ)) in both switching terms — the seed's remark
 (iii), off by default. No leakage on ρ̂₁ (note G23: the law only grows).
 
-Gains are the paper's Table I (note §5) restricted to the vehicle's active DOFs
+Gains are the paper's Table I restricted to the vehicle's active DOFs
 when left at None; each may be a scalar, one value per active DOF, or carry batch dims.
 """
 

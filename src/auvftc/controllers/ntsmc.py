@@ -1,4 +1,4 @@
-"""Adaptive nonsingular terminal sliding-mode FTC with an adaptive reaching law — seed 002 (note 002 §5–9, §16).
+"""Adaptive nonsingular terminal sliding-mode FTC with an adaptive reaching law — seed 002.
 
 Seed 002, Li, Wang, Li, Liu, Chen, "Sliding Mode Control with Adaptive-Reaching-Law-Based
 Fault-Tolerant Control for AUV Sensors and Thrusters", J. Mar. Sci. Eng. 11 (2023) 2170,
@@ -10,9 +10,9 @@ eqs. (13)–(20), as a composition of the sliding-mode parts (`controllers.slidi
   ℓ(s) = −k₁|s|^α φ₁(s) − k₂[μ + (1 − μ)e^{−δs²}] φ₂(s);
 * switching — sgn (eq. 17, the stability-proof form, ``switching="sign"``) or the
   weighted tanh φᵢ(s) = tanh(σᵢ s) of eqs. (19)–(20) (``switching="tanh"``, the form the
-  paper simulates, default; note §16.1);
+  paper simulates, default);
 * equivalent control u₁ — eqs. (17)/(20) through `equivalent_acceleration` and the shared
-  `inverse_dynamics` on the nominal model, allocation u = B⁺τ (note §16.2);
+  `inverse_dynamics` on the nominal model, allocation u = B⁺τ;
 * adaptive compensation u₂, u₃, u₄ with the bounds ρ̂₀…ρ̂₄ of eq. (18).
 
 In acceleration form (everything inside B⁺Jᵀ[…] of eq. 20 is M̂_η times an acceleration,
@@ -24,19 +24,19 @@ plus Ĉ_η η̇ + D̂_η η̇ + ĝ_η, i.e. exactly `inverse_dynamics`):
           − ρ̂₄ ‖Ĉ_η η̇ + D̂_η η̇ + ĝ_η + M̂_η(α̇₁ + η̈_d) − M̂_η sig^{2−γ}(z₂)/(γβ)‖ ∘ φ₅(s)   (u₄)
     τ = Jᵀ(M̂_η η̈* + Ĉ_η η̇ + D̂_η η̇ + ĝ_η),   u = B⁺ τ
 
-with α̇₁ = −λ₁ ż₁ = −λ₁ ė (note §6), φ₃…φ₅ = tanh(σ₃…₅ s) or sgn, and eq. (18) advanced by
-forward Euler once per control period (ρ̂ᵢ ∈ ℝⁿ, elementwise, note §0):
+with α̇₁ = −λ₁ ż₁ = −λ₁ ė, φ₃…φ₅ = tanh(σ₃…₅ s) or sgn, and eq. (18) advanced by
+forward Euler once per control period (ρ̂ᵢ ∈ ℝⁿ, elementwise):
 
     ρ̂̇ᵢ = qᵢ βγ|z₂|^{γ−1} |s| Yᵢ,   Y = (1, ‖η‖, ‖η̇‖², ‖Ĉ_η η̇ + D̂_η η̇‖, ‖…u₄ argument…‖).
 
-**The printed u₁ is a composition with ṡ* = ℓ(s) − λ₁z₁** (note §8 "derivation check",
+**The printed u₁ is a composition with ṡ* = ℓ(s) − λ₁z₁** (derivation check,
 §16.7): u₁ cancels ż₁ only up to −λ₁z₁ (it subtracts sig^{2−γ}(z₂)/(γβ) = z₂/G instead of
 ė/G), so on the nominal model ṡ = ℓ(s) − λ₁z₁ − G∘(u₂…u₄ accelerations). That is what
 ``paper_u1=True`` (default) commands: `equivalent_acceleration` with ṡ* = ℓ(s) − λ₁z₁
 gives η̈_d − λ₁ė + (ℓ(s) − z₂)/G, which is the printed u₁ term for term.
 ``paper_u1=False`` commands the exact ṡ* = ℓ(s) (departure, off by default).
 
-**"Traditional method"** (Table 2, Figs. 6–7) is undefined in the seed (note §16.19; [18] in
+**"Traditional method"** (Table 2, Figs. 6–7) is undefined in the seed ([18] in
 one place, conventional-reaching-law NTSMC [26, 27] elsewhere). Reconstruction [recon, note
 §16.19]: the same controller (surface, u₂…u₄, adaptation) with the reaching law replaced by
 the exponential law ṡ = −k sgn(s) − q s (`ConstantExponential`; ``reaching="exponential"``,
@@ -47,29 +47,29 @@ leading reaching gain) [recon], so neither variant is tuned against the other.
 
 Reconstructions and departures, labelled as in note 002:
 
-* ρ̂ᵢ(0) not given: ``rho_init`` = 0 [recon, note §8]; q₄ = 10⁻⁵ (Table 1 prints "q₀ = 10 5",
-  the missing q₄ with its exponent sign lost, note §13/§16.3–4); σ₄ = σ₅ = 10⁻⁶ (printed
-  "10 6", sign lost; note §13 "test both") [recon]. Both were tested: σ = 10⁶ makes
+* ρ̂ᵢ(0) not given: ``rho_init`` = 0 [recon]; q₄ = 10⁻⁵ (Table 1 prints "q₀ = 10 5",
+  the missing q₄ with its exponent sign lost); σ₄ = σ₅ = 10⁻⁶ (printed
+  "10 6", sign lost) [recon]. Both were tested: σ = 10⁶ makes
   tanh(σs) ≈ sgn(s), and with the ρ̂₃‖Ĉη̇ + D̂η̇‖, ρ̂₄‖…‖ of (17) (10³–10⁴ m/s² once ρ̂
   has grown) the thrusters bang between ±900 N at every control period even on the
   nominal, noise-free loop (100 % saturation, roll error 0.04 rad after 30 s); σ = 10⁻⁶
   leaves u₃, u₄ as weak linear terms ≈ −ρ̂ Y σ s and the nominal loop settles in ≈ 3 s.
   That the paper reports low chattering and ≤ 1 cm errors fits only 10⁻⁶.
 * ‖·‖ is the 2-norm over the active DOFs; η, η̇ are the feedback (measured, wavelet-filtered
-  in study 002: J(η_m)ν_m, note §3/§16.14); Ĉ_η, D̂_η at η̇, not η̇_r (note §16.16).
-* **Regularisation (note §16.6).** |z₂|^{1−γ} (γ = 1.01) is singular at z₂ = 0: G is
+  in study 002: J(η_m)ν_m); Ĉ_η, D̂_η at η̇, not η̇_r.
+* **Regularisation.** |z₂|^{1−γ} (γ = 1.01) is singular at z₂ = 0: G is
   βγ max(|z₂|, ε)^{γ−1} (`NTSMSurface`, ε = ``eps`` = 1e-9), exact for |z₂| ≥ ε, so
   1/G ≤ ε^{1−γ}/(βγ) ≈ 0.61 for Table 1. The same regularised G multiplies eq. (18) and
   z₂/G stands for sig^{2−γ}(z₂)/(γβ); both differ from the paper only where |z₂| < ε.
-* **Unbounded adaptation (note §16.18).** Eq. (18) only grows (ρ̂̇ᵢ ≥ 0); with noisy
+* **Unbounded adaptation.** Eq. (18) only grows (ρ̂̇ᵢ ≥ 0); with noisy
   feedback |s| never vanishes and the ρ̂ᵢ drift upwards for ever. Optional, not in the
   paper, both OFF by default: ``dead_zone`` d ≥ 0 stops the adaptation of the channels with
   |sⱼ| ≤ d, and ``leakage`` ℓ ≥ 0 adds the σ-modification −ℓ(ρ̂ᵢ − ρ̂ᵢ(0)) (then ρ̂ᵢ is no
   longer monotone but stays ≥ ρ̂ᵢ(0) since ℓ·dt < 1 is required).
-* Saturation is the plant's (±900 N, note §16.2); the controller keeps the healthy B⁺
+* Saturation is the plant's (±900 N); the controller keeps the healthy B⁺
   (fault-diagnosis-free).
 
-Parameters are the paper's Table 1 (note §13) by default. Per-DOF parameters are scalars,
+Parameters are the paper's Table 1 by default. Per-DOF parameters are scalars,
 n values, or carry batch dims (..., n).
 """
 
@@ -100,7 +100,7 @@ TABLE_1 = {
     "q": (0.1, 0.1, 0.01, 1e-4, 1e-5),
     "sigma1": (0.05, 0.05, 0.05, 0.5, 0.5, 0.15), "sigma2": 4.0, "sigma3": 0.01, "sigma4": 1e-6, "sigma5": 1e-6,
 }
-"""Seed 002 Table 1 (note 002 §13); q₄ = 1e-5 and σ₄ = σ₅ = 1e-6 are [recon] (lost exponent signs)."""
+"""Seed 002 Table 1; q₄ = 1e-5 and σ₄ = σ₅ = 1e-6 are [recon] (lost exponent signs)."""
 
 N_RHO = 5
 
@@ -146,7 +146,7 @@ class AdaptiveNTSMC:
         Weighted tanh of eq. (20) (the paper's simulations) or sgn of eq. (17).
     reaching : {"adaptive", "exponential"}
         Eq. (15), or the exponential law ṡ = −k_exp φ₂(s) − q_exp s of the reconstructed
-        "traditional method" (note §16.19).
+        "traditional method".
     k_exp, q_exp : float or list of float
         Gains of the exponential law, ≥ 0 (not in the seed; k₂ and k₁ reused [recon]).
     rho_init : float or list of float
@@ -285,7 +285,7 @@ class AdaptiveNTSMC:
         s, G = terms.s, terms.gain
         z1, z2 = self.surface.z(e, e_dot)
         eta_ddot_d = v.select(ref.eta_ddot)
-        # u₁: eq. (15)/(20) through the surface; the printed u₁ realises ṡ = ℓ(s) − λ₁z₁ (note §16.7)
+        # u₁: eq. (15)/(20) through the surface; the printed u₁ realises ṡ = ℓ(s) − λ₁z₁
         s_dot = self.reaching_law(s)
         if self.paper_u1:
             s_dot = s_dot - self.lambda_1 * z1

@@ -164,7 +164,7 @@ def laws_000(weights: RNNWeights, p: RNNPass, s_paper: np.ndarray, lam_W, lam_al
     """Weight rates of seed 000 eq. 29 (recipe §10 step 10), for the paper's s (e = η_R − η).
 
     Ŵ̇ = −λ_W s Q̂ᵀ;  α̂̇ = −λ_α D Ŵᵀ s xᵀ;  β̂̇ = −λ_β D Ŵᵀ s Q̄ᵀ;  γ̂̇ = −λ_γ D Ŵᵀ s ȳᵀ, D = diag(Q̂(1 − Q̂)).
-    The seed writes ζᵀ for the input in the α̂ law; it is the network input x (note §3.1).
+    The seed writes ζᵀ for the input in the α̂ law; it is the network input x.
     """
     s = np.asarray(s_paper, dtype=float)
     dW = -_rate(lam_W) * _outer(s, p.Q)

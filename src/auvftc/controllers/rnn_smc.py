@@ -6,8 +6,8 @@ network (`controllers.rnn`):
 * **reference** η_R — the second-order reference model η̈_R = ω_n²(η_d − η_R) − 2ζω_n η̇_R
   (001 eq. 21; 000 §5.5 [001]; ω_n = 3, ζ = 0.8) filtering ``ref.eta`` inside the
   controller (the shared `references.ReferenceModel`, exact first-order-hold
-  discretisation), started at the first measured pose with η̇_R(0) = 0 ([PH], note 001 §6
-  (46), note 000 §6.3); optionally **saturation-aware** (000 §5.5, the note's [PH]): the
+  discretisation), started at the first measured pose with η̇_R(0) = 0 ([PH]
+  (46)); optionally **saturation-aware** (000 §5.5, the note's [PH]): the
   term G(η)(sat(u) − u) of the previous command is added to η̈_R. The system is linear, so
   η_R = η_R,plain + δ with δ̈ = −ω_n²δ − 2ζω_n δ̇ + G(η)(sat(u) − u), δ(0) = δ̇(0) = 0,
   advanced by forward Euler once per period: when nothing saturates, δ ≡ 0 and η_R is
@@ -33,7 +33,7 @@ so s = −s_paper. The network and robust-gain laws are written in the papers' s
 (`controllers.rnn`) and receive s_paper = −s; ĥ is the papers' quantity (ĥ ≤ 0) and
 Ψ̂ = ĥ ∘ s_paper = −ĥ ∘ s.
 
-Safeguards (departures, off by default — the papers have none; note 000 §9 [CHK] and note
+Safeguards (departures, off by default — the papers have none; a [CHK] check and a
 001 §4 [check] found the loop diverges under ±300 N saturation without them). On ODIN with
 ±300 N (the reference model alone asks for ≈ 3.5 kN at start-up): seed 000's loop with the
 saturation-aware reference stays bounded without any of them (without that reference it
@@ -350,11 +350,11 @@ class RNNModelInversionSMC(_RNNSMC):
     k : reaching gain of eq. 28; illegible in 000, 5 from [001].
     lambda_W, lambda_alpha, lambda_beta, lambda_gamma : network rates, 0.5 [S?].
     lambda_h : λ_Ψ = λ_h, 5 [S?] (low confidence; "15" in one OCR variant).
-    robust_reading : "b" (default) or "a" (note §5.4).
+    robust_reading : "b" (default) or "a".
     n_hidden : 6 hidden neurons [S]; weight_seed: seed of the U[0, 0.5] initial weights [S].
     nn_input : "attitude_velocity" — x = [ψ, η̂̇] (4 inputs on ODIN, [S]/[R]); "pose_velocity"
         — x = [η, η̂̇] (seed 001's input).
-    angle_input : "wrapped" — angles wrapped to [−π, π) (as a compass reads them; note §8
+    angle_input : "wrapped" — angles wrapped to [−π, π) (as a compass reads them; 
         item 18); "sin_cos" — each angle as (sin, cos) (departure, one more input per angle).
     omega_n, zeta : reference model, 3 and 0.8 ([001]).
     reference_model : filter ref.eta into η_R (True) or use η_R = η_d (False).
@@ -428,11 +428,11 @@ class RNNIntegralSMC(_RNNSMC):
     * ``robust="adaptive"`` — the split ψ = h(s)∘s (26), Ψ̂ = ĥ∘s_paper with the
       fractional-order law with boundary layer (27): ĥ̇_i = −Γ_h |s_i|^{12/5} for |s_i| > φ_i,
       0 inside (`rnn.robust_gain_rate_001`);
-    * ``robust="known_bound"`` — the comparison design of eq. 48 (note §7): Ψ̂ replaced by
+    * ``robust="known_bound"`` — the comparison design of eq. 48: Ψ̂ replaced by
       the a-priori bound K∘sat(s_paper/φ) of eq. 49, K = [6, 3, 7.5]ᵀ, width φ [PH: the φ of
       (27)], i.e. the term −K∘sat(s/φ) in η̈_cmd (`sliding.Saturation`).
 
-    Parameters (defaults: the ODIN simulation values of note 001 §9 with their confidence)
+    Parameters (defaults: the ODIN simulation values with their confidence)
     ----------
     Lambda : Λ = 5 (C). k : 5 (C). reaching_exponent : 5/7 (L; 1 = linear k s).
     Gamma_W, Gamma_alpha, Gamma_beta, Gamma_gamma : 0.5 (H).

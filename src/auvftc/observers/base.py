@@ -1,4 +1,4 @@
-"""The observer contract (DESIGN.md §4) and helpers shared by every observer.
+"""The observer contract (docs/concepts/data-flow.md) and helpers shared by every observer.
 
 An observer receives, once per control period, the measured pose y = η_m (..., 6)
 — or the measured state y = [η_m, ν_m] (..., 12) if its class declares
@@ -68,7 +68,7 @@ def input_gain(vehicle: VehicleModel, eta: np.ndarray) -> np.ndarray:
 def nominal_acceleration(vehicle: VehicleModel, eta: np.ndarray, eta_dot: np.ndarray, u: np.ndarray) -> np.ndarray:
     """η̈ predicted by the nominal inertial-frame model for commands u, active DOFs (..., n).
 
-    M̂_η η̈ = J⁻ᵀ B u − Ĉ_η η̇ − D̂_η η̇ − ĝ_η (DESIGN.md §2), no current, no disturbance.
+    M̂_η η̈ = J⁻ᵀ B u − Ĉ_η η̇ − D̂_η η̇ − ĝ_η (docs/concepts/frames.md), no current, no disturbance.
     Evaluated as η̈ = J M̂⁻¹ (B u − Jᵀ(Ĉ_η η̇ + D̂_η η̇ + ĝ_η)), using M̂_η⁻¹ = J M̂⁻¹ Jᵀ.
     """
     from ..rotations import body_to_inertial, inertial_to_body_force

@@ -1,13 +1,13 @@
-"""Adaptive MIMO extended state observer (seed 003, note ``shared/papers/003-mimo-eso-ismc.md`` §3).
+"""Adaptive MIMO extended state observer (seed 003; ``docs/methods/eso-ismc.md``).
 
 The observer estimates the pose η, its rate η̇ and the lumped disturbance H of
 
     η̈ = φ(η, η̇) + Ĝ(η) sat(u) + H                                  (003 eq. R1 / 26)
 
 on the active DOFs, where φ = −M̂_η⁻¹(Ĉ_η η̇ + D̂_η η̇ + ĝ_η) and Ĝ = M̂_η⁻¹J⁻ᵀB are the
-NOMINAL model's drift and input gain in DESIGN.md's (Fossen) inertial-frame matrices.
+NOMINAL model's drift and input gain in the (Fossen) inertial-frame matrices.
 Seed 003 writes them as φ = −C_η η̇ − D_η η̇ − G_η and M_η L (eqs. 7, 9, R2); the two are
-the same quantities (note §1.4), so they are taken from `VehicleModel.inertial` and
+the same quantities, so they are taken from `VehicleModel.inertial` and
 `observers.base.input_gain`, never re-derived here.
 
 See `AdaptiveMIMOESO` for the equations, reconstructions and departures.
@@ -153,7 +153,7 @@ def _scalar(value, name: str, *, positive: bool) -> np.ndarray:
 
 
 class AdaptiveMIMOESO:
-    """Adaptive MIMO extended state observer of seed 003 (eqs. 6–15; note §3).
+    """Adaptive MIMO extended state observer of seed 003 (eqs. 6–15).
 
     Extended state, model and observer (n active DOFs instead of the paper's 6):
 
@@ -298,7 +298,7 @@ class AdaptiveMIMOESO:
         return e
 
     def _drift(self, x1: np.ndarray, x2: np.ndarray) -> np.ndarray:
-        """φ(x̂1, x̂2) = −M̂_η⁻¹(Ĉ_η x̂2 + D̂_η x̂2 + ĝ_η) (eq. 9 via note §1.4), (..., n)."""
+        """φ(x̂1, x̂2) = −M̂_η⁻¹(Ĉ_η x̂2 + D̂_η x̂2 + ĝ_η) (eq. 9), (..., n)."""
         v = self.vehicle
         model = v.inertial(v.embed(x1), v.embed(x2))
         rhs = np.einsum("...ij,...j->...i", model.C + model.D, x2) + model.g

@@ -3,7 +3,7 @@
 Source: G. Chen, Y. Liu, Z. Zhang, Y. Xu, "Adaptive Disturbance-Observer-Based
 Continuous Sliding Mode Control for Small Autonomous Underwater Vehicles in the
 TAG Hydrothermal Field ...", J. Mar. Sci. Eng. 10(6):721, 2022 — method note
-``shared/papers/004-fixed-time-fteso-smc.md`` §1.3, §3 and §5.1. Tags [seed] and
+``docs/methods/fixed-time-fteso.md`` Tags [seed] and
 [recon] below are the note's.
 """
 
@@ -24,7 +24,7 @@ TABLE1_A = (0.001, 0.01, 0.12, 0.08, 0.19, 0.05)
 
 
 def sig(x: np.ndarray, beta, delta: float = 0.0) -> np.ndarray:
-    """sig^β(x) = |x|^β sign(x) elementwise, any shape (note 004 §0; β > 0).
+    """sig^β(x) = |x|^β sign(x) elementwise, any shape.
 
     Computed as sign(x)·|x|^β, so sig^β(0) = 0 exactly and the result is finite for
     every finite x (no |x|^(β−1) or division is ever formed). With ``delta > 0`` the
@@ -39,7 +39,7 @@ def sig(x: np.ndarray, beta, delta: float = 0.0) -> np.ndarray:
 
 
 def gain_conditions(beta1, C1, C2, C3, C4) -> dict[str, np.ndarray]:
-    """Margins of the gain conditions (28a)–(28d) (signs restored by note 004 §3.1).
+    """Margins of the gain conditions (28a)–(28d) (signs restored).
 
     Returns the left side minus the right side of each; the conditions hold when
     ``a > 0``, ``b == 0``, ``c > 0`` and ``d > 0``:
@@ -99,7 +99,7 @@ class AdaptiveFiniteTimeESO:
 
         ẋ1 = x2,   ẋ2 = F(x1, x2) + J M̂⁻¹(τ_n + Δτ) + D,   D = J M̂⁻¹ N(x1, x2)
 
-    with x1 = η, x2 = η̇ = Jν and F the nominal drift (note §1.3 [recon]). The observer
+    with x1 = η, x2 = η̇ = Jν and F the nominal drift. The observer
     never forms F, J M̂⁻¹ or Δτ itself: F + J M̂⁻¹ B sat(u) is
     ``observers.base.nominal_acceleration(vehicle, η, η̇, sat(u))`` (from
     ``vehicle.inertial``). Equations, on the n active DOFs:
@@ -107,7 +107,7 @@ class AdaptiveFiniteTimeESO:
     * (21) z1 = x2 + A x1, A = diag(A_i) ≻ 0;  (23) extended state z2 = D, ż2 = g(t) = Ḋ.
     * (24) e1 = ẑ1 − z1,  e2 = ẑ2 − z2.
     * (25) dẑ1/dt = F1 + J M̂⁻¹ τ_n − φ1 + ẑ2,  dẑ2/dt = −φ2, with F1 + J M̂⁻¹ τ_n =
-      F + A x2 + J M̂⁻¹(τ_n + Δτ̂) (eq. 22) and Δτ̂ = sat(τ_n) − τ_n (note §3.3 [recon]:
+      F + A x2 + J M̂⁻¹(τ_n + Δτ̂) (eq. 22) and Δτ̂ = sat(τ_n) − τ_n ([recon]:
       the paper's Δτ = τ_υ − τ_c needs the faulted command, which the observer may not
       know), i.e. J M̂⁻¹(τ_n + Δτ̂) = Ĝ sat(u) with the u = sat(u_cmd) the loop passes.
     * (26) φ1i = ρ1 sig^β1(e1i) + ρ2 e1i,  φ2i = ρ3 sig^β2(e1i) + ½ρ4 sig^β1(e1i) + ρ5 e1i,
@@ -129,7 +129,7 @@ class AdaptiveFiniteTimeESO:
     (in particular without faults). Units m/s² and rad/s² (η-acceleration level).
 
     **Measurements.** The paper's observer uses the measured velocity x2 (eq. 21; the
-    note §2.5/§3.3 uses the true state). ``velocity``:
+     uses the true state). ``velocity``:
 
     * ``"measured"`` (default, the paper): y has shape (..., 12) = [η, ν] (the sensor
       vector layout, ν in the body frame) and x2 = J(η)ν. The instance then declares
@@ -142,7 +142,7 @@ class AdaptiveFiniteTimeESO:
       (ν ignored). This delays x2 by h/2 and amplifies pose noise by ~√2/h.
       ``measures = "pose"``: the loop passes the pose and the controller uses η̇̂.
 
-    **Discrete time** (note §3.3): one forward-Euler step of (25) and (27) per call
+    **Discrete time**: one forward-Euler step of (25) and (27) per call
     over the elapsed time h = t − t_last, evaluated at the previous sample (x1, x2,
     e1, ẑ2, R there) with the command u that was held over the interval; then e1 is
     refreshed with the new measurement. ``update`` at h = 0 (the loop's first call)
@@ -165,11 +165,11 @@ class AdaptiveFiniteTimeESO:
     sig^β on |e| < δ (see `sig`; the paper's sig^β is continuous and needs no boundary
     layer, and sig^β(0) = 0 is exact without it); ``R_max`` caps R. The paper's R grows
     without bound while ‖e1‖ ≥ ε0, and with ε0 = 1e-5 discretisation alone keeps it
-    growing (note §3.3 [proto]); forward Euler of the linear part is stable only
+    growing; forward Euler of the linear part is stable only
     while h·R ≲ 0.4 (printed gains, Table 1 C's), so long runs at a coarse period need
-    a cap. There is no oracle Δτ option (it needs fault knowledge, DESIGN.md §1).
+    a cap. There is no oracle Δτ option (it needs fault knowledge, docs/concepts/data-flow.md).
 
-    Parameters (defaults: Table 1, note §5.1): ``A`` (scalar or n values; None = Table
+    Parameters (defaults: Table 1): ``A`` (scalar or n values; None = Table
     1's diag on the active DOFs), ``C1``…``C4``, ``beta1``, ``k`` (Ṙ rate), ``eps0``
     (ε0), ``R0`` (R(0), note G13). Gains may carry leading batch dimensions
     (A (..., n), the scalars (...)), which broadcast against the state batch.

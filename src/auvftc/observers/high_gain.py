@@ -2,7 +2,7 @@
 
 Seed 001 (Liu et al., "Design and experimental validation of an adaptive sliding mode
 observer based fault tolerant control for underwater vehicles", note
-shared/papers/001-asmo-rnn-ismc.md §7) compares its adaptive SMO with "a high-gain
+docs/methods/asmo-rnn-ismc.md) compares its adaptive SMO with "a high-gain
 observer" (eq. 48) and "a terminal sliding mode observer" (eq. 50, in
 `observers.terminal_smo`). The printed equations are lost; the forms below are the
 note's reconstructions.
@@ -24,7 +24,7 @@ from .base import Estimate, input_gain, nominal_acceleration
 
 __all__ = ["HighGainObserver"]
 
-# seed 001 §7 / note 001 §9: L1 = L2 = diag(2, 2, 10) on ODIN's (x, y, ψ)
+# seed 001 §7: L1 = L2 = diag(2, 2, 10) on ODIN's (x, y, ψ)
 _HGO_LINEAR_DEFAULT = 2.0
 _HGO_ANGULAR_DEFAULT = 10.0
 
@@ -213,9 +213,9 @@ class _PoseVelocityObserver:
 
 
 class HighGainObserver(_PoseVelocityObserver):
-    """High-gain observer of η and η̇ from η, seed 001 eq. (48) (reconstruction, note 001 §7).
+    """High-gain observer of η and η̇ from η, seed 001 eq. (48) (reconstruction).
 
-    Equations, on the n active DOFs (x̂₁ = η̂, x̂₂ = η̇̂; note 001 §7, [recon]):
+    Equations, on the n active DOFs (x̂₁ = η̂, x̂₂ = η̇̂; , [recon]):
 
         (48)  x̂̇₁ = x̂₂ + (1/ε_h) L₁ (η − x̂₁)
               x̂̇₂ = F̂(η, x̂₂) + Ĝ(η) sat(u) + (1/ε_h²) L₂ (η − x̂₁)
@@ -227,18 +227,18 @@ class HighGainObserver(_PoseVelocityObserver):
 
     Hurwitz for any positive diagonal L₁, L₂ (per DOF: s² + (l₁/ε_h)s + l₂/ε_h²).
 
-    Parameters (values: seed 001 ODIN simulation, note 001 §9 / note 000 §6.9):
+    Parameters (values: seed 001 ODIN simulation):
 
     * ``L1``, ``L2`` — "L₁ = L₂ = diag(2, 2, 10)" on (x, y, ψ) [seed; symbols printed].
       Default ``None``: 2 on every translational DOF and 10 on every angular one,
       which is exactly diag(2, 2, 10) on ODIN's horizontal plane (the per-kind
       extension to other DOF sets is a placeholder). Scalar, n values, or an n×n
       matrix (batched (..., n, n) allowed).
-    * ``eps_h`` — ε_h is **not given** [note §7]; 1 if L₁, L₂ are the final gains,
+    * ``eps_h`` — ε_h is **not given**; 1 if L₁, L₂ are the final gains,
       the note's placeholder [PH] 0.05 ("high gain") is the default.
     * The "[K] = [6, 3, 7.5]ᵀ" and the boundary-layer sat(s) of eq. (49) belong to the
       comparison *controller* (the robust term K∘sat(s) replacing ĥ∘s in eq. 28,
-      note §7), not to this observer; they are not parameters here.
+      ), not to this observer; they are not parameters here.
 
     Departures from the paper (stated):
 

@@ -18,7 +18,7 @@ estimate a disturbance (``disturbance_kind = None``).
     (27)  η̂̇ = ζ̂₂ + T₂ ζ̂₁
 
 Labelled as note 000 labels them: the minus sign in (18) [R] (the OCR lost it; required by
-the Lyapunov bound (24)); F̂ rather than F in (17b) [R]; G sat(u) rather than G u [R] (note §8
+the Lyapunov bound (24)); F̂ rather than F in (17b) [R]; G sat(u) rather than G u [R] (
 item 16); ‖P‖ the spectral norm [S]. Default values are the simulation values of §4.6 [S]:
 T₂ = 1.2 I, L₁ = 3.7122 I, L₂ = −2.0383 I, ρ = 0.2 I, P = [[0.9760 I, −0.6078 I], [−0.6078 I,
 1.1705 I]]. σ, ε_o are not given in seed 000: the defaults σ = 0.5, ε_o = 1 are the note's
@@ -38,14 +38,14 @@ consistency check [CHK] (the published P, L satisfy (21) for σ ≲ 0.82), used 
     (25)  η̇ᵉ = z₂ᵉ + T₂ z₁ᵉ   (= seed 000 (27))
 
 with sig^a(x) = |x|^a sgn(x) elementwise. Default values are the ODIN simulation values of
-note 001 §9 with their confidence labels: σ = 2 (C), ε₀ = 2 (L), T₂ = I (C), L₁ = 2.5 I (C),
+the paper with their confidence labels: σ = 2 (C), ε₀ = 2 (L), T₂ = I (C), L₁ = 2.5 I (C),
 L₂ = −0.222 I (C), P₁ = 1.1546 I (C), P₂ = 1.4845 I (C), ρ₁ = 4 P₁ (H), ρ₂ = 50 I (M),
 κ_α = 20.5 I (M), ϑ = 4/5 (M), α_ϖ = 0.125 diag(1, 1, 0.4) (C, roles M). For DOF sets other than
 the horizontal plane, α_ϖ defaults to 0.125 on translational and 0.05 on angular DOFs (the
 pattern of the published diag(1, 1, 0.4) on [x, y, ψ]; reconstruction). Assumption 2 (12) is read
 as a constant bound (note's recommended reading (b), ``sigma_reading="bound"``), so σ does not
 enter the LMI; ``sigma_reading="lipschitz"`` uses seed 000's Φ term instead, for which σ = 2 is
-infeasible (note §3 (12a)). Q_o is not given: default Q_o = I [PH] (the published P, L satisfy
+infeasible. Q_o is not given: default Q_o = I [PH] (the published P, L satisfy
 (13) for Q_o < 1.867 I). The alternative (A) of the note (exponent ϑ instead of 2ϑ − 1 in v₂) is
 ``v2_exponent="vartheta"``; alternative (C) is `SlidingModeObserver`.
 

@@ -1,8 +1,8 @@
 """Terminal sliding-mode observer of η and η̇ — the second comparison design of seed 001.
 
-Seed 001 (Liu et al., note shared/papers/001-asmo-rnn-ismc.md §7) compares its adaptive
+Seed 001 (Liu et al.; docs/methods/asmo-rnn-ismc.md) compares its adaptive
 SMO with "a terminal sliding mode observer" (eq. 50). The printed equation is lost; the
-form below is the note's reconstruction: the observer of note §3 (eqs. 8, 9, 25, in the
+form below is the note's reconstruction: the adaptive SMO (eqs. 8, 9, 25, in the
 coordinates of seed 000) with its nonlinear injections replaced by a terminal-sliding
 (fractional power + sign) pair.
 """
@@ -34,10 +34,10 @@ def _sgn(x: np.ndarray, delta) -> np.ndarray:
 
 
 class TerminalSlidingModeObserver(_PoseVelocityObserver):
-    """Terminal sliding-mode observer, seed 001 eq. (50) (reconstruction, note 001 §7 and §3).
+    """Terminal sliding-mode observer, seed 001 eq. (50) (reconstruction).
 
-    Coordinates (eq. 8, [src: seed 000] + [check] of note §3): z₁ = η, z₂ = η̇ − T₂η.
-    Observer (eq. 9 structure [recon]; injections of eq. 50 [recon], note §7):
+    Coordinates (eq. 8, [src: seed 000] + [check]): z₁ = η, z₂ = η̇ − T₂η.
+    Observer (eq. 9 structure [recon]; injections of eq. 50 [recon]):
 
         ż₁ᵉ = T₂z₁ᵉ + z₂ᵉ − L₁Δ₁ − v₁,                    v₁ = b ∘ sig^a(Δ₁)
         ż₂ᵉ = −T₂²z₁ᵉ − T₂z₂ᵉ + F̂ + Ĝ(η) sat(u) − L₂Δ₁ − v₂,   v₂ = c ∘ sgn(Δ₁)
@@ -48,7 +48,7 @@ class TerminalSlidingModeObserver(_PoseVelocityObserver):
 
         A_o = [[T₂ − L₁, I], [−(T₂² + L₂), −T₂]]          (`error_matrix`)
 
-    whose eigenvalues for the defaults are −1.25 ± 0.846j (note §3 [check]).
+    whose eigenvalues for the defaults are −1.25 ± 0.846j.
 
     Implemented in the original coordinates, which is the same observer (z = Tx with a
     constant T, so even the Euler step commutes with the change of coordinates):
@@ -56,7 +56,7 @@ class TerminalSlidingModeObserver(_PoseVelocityObserver):
         η̂̇  = η̇̂ − L₁Δ₁ − v₁
         η̇̂̇ = F̂ + Ĝ sat(u) − (L₂ + T₂L₁)Δ₁ − v₂ − T₂v₁
 
-    Parameters (values: seed 001 ODIN simulation, note 001 §9 / note 000 §6.9):
+    Parameters (values: seed 001 ODIN simulation):
 
     * ``T2`` = I, ``L1`` = 2.5 I, ``L2`` = −0.222 I [seed; symbols printed]. Scalar, n
       values or an n×n matrix (batched (..., n, n) allowed). T₂ must have positive
@@ -64,7 +64,7 @@ class TerminalSlidingModeObserver(_PoseVelocityObserver):
     * ``a`` = 0.5, ``b`` = 2.5, ``c`` = 0.1 — the three constants printed without their
       symbols. The roles (a the fractional exponent, b the gain of the fractional
       term in the first equation, c the gain of the sign term in the second) are the
-      note's **guess** ([recon], note §7 and §10 item 4). b, c: scalar or per DOF.
+      note's **guess** ([recon]). b, c: scalar or per DOF.
     * ``boundary_layer`` δ (departure, default None = the paper's discontinuous
       form): sgn(x) → sat(x/δ) and sig^a(x) → x·max(|x|, δ)^(a−1), i.e. linear with
       the same value at |x| = δ. Scalar or per DOF, > 0. Inside the layer the

@@ -1,4 +1,4 @@
-"""Many scenarios of one structure as one batched simulation (DESIGN.md §2 and §6).
+"""Many scenarios of one structure as one batched simulation (docs/concepts/frames.md and docs/concepts/batching.md).
 
 A Monte Carlo batch is B scenarios that share their structure (vehicle, component
 types, timing, feedback) and differ in numbers: fault sizes and onsets, current

@@ -1,4 +1,4 @@
-"""Scenario schema (DESIGN.md §5): one YAML file names everything a run needs.
+"""Scenario schema (docs/tutorials/write-a-scenario.md): one YAML file names everything a run needs.
 
 Structure checks live here (pydantic, unknown keys rejected); checks that need
 the vehicle (gain lengths, active DOFs, thruster indices) are made when the

@@ -7,10 +7,10 @@ checks that both agree to round-off on random states. The state derivative is
     η̇ = J(η) ν,
     ν̇ = M_s⁻¹ [τ + τ_d − C_RB(ν)ν − C_A(ν_r)ν_r − D(ν_r)ν_r − g(η)],  ν_r = ν − [Rᵀ V_c; 0]
 
-(DESIGN.md §2; Fossen 2021 eqs. 2.53, 3.46, 4.6, 10.138). M_s⁻¹ is the inverse of the
+(docs/concepts/frames.md; Fossen 2021 eqs. 2.53, 3.46, 4.6, 10.138). M_s⁻¹ is the inverse of the
 active-DOF mass sub-block embedded in a 6×6 zero matrix, so inactive DOFs keep ν̇ = 0.
 τ, τ_d and the inertial current V_c are held constant over one call (zero-order hold
-over the control period, DESIGN.md §1).
+over the control period, docs/concepts/data-flow.md).
 """
 
 from __future__ import annotations

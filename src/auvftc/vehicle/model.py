@@ -8,7 +8,7 @@ in the form used by all five studies, e.g. seed 000 eq. 1b, seed 002 eq. 1):
 with M = M_RB + M_A, C(·) from `coriolis_from_mass` (Fossen eq. 3.46 / 6.43),
 D(ν_r) = D_L + diag(D_Q ∘ |ν_r|) and g(η) from `restoring_forces` (Fossen eq. 4.6).
 
-Inertial-frame model (Fossen eq. 7.190–7.192, DESIGN.md §2):
+Inertial-frame model (Fossen eq. 7.190–7.192, docs/concepts/frames.md):
 
     M_η = J⁻ᵀ M J⁻¹,  C_η = J⁻ᵀ (C(ν) − M J⁻¹ J̇) J⁻¹,  D_η = J⁻ᵀ D(ν) J⁻¹,  g_η = J⁻ᵀ g,
     M_η η̈ + C_η η̇ + D_η η̇ + g_η = J⁻ᵀ τ.
@@ -307,7 +307,7 @@ class VehicleModel:
         return 0.5 * np.einsum("...i,ij,...j->...", nu, self.mass_matrix, nu)
 
     def inertial(self, eta: np.ndarray, eta_dot: np.ndarray) -> InertialModel:
-        """M_η, C_η, D_η, g_η on the active DOFs at (η, η̇), no current (DESIGN.md §2).
+        """M_η, C_η, D_η, g_η on the active DOFs at (η, η̇), no current (docs/concepts/frames.md).
 
         η and η̇ are 6-vectors (..., 6) (inactive components ignored). The one place
         where the inertial-frame matrices are formed; every controller and observer

@@ -1,6 +1,6 @@
 """Model uncertainty: the *true* plant as a perturbation of the nominal vehicle.
 
-DESIGN.md §1: the plant is integrated with the true vehicle, while every
+docs/concepts/data-flow.md: the plant is integrated with the true vehicle, while every
 controller and observer receives only the nominal one. The functions here build
 that true vehicle from the nominal `VehicleModel` with ``dataclasses.replace``
 (so the result is re-validated: symmetric positive-definite mass, dissipative

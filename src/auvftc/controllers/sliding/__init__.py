@@ -1,4 +1,4 @@
-"""Parts of sliding-mode controllers (DESIGN.md §4: "compositions, not monoliths").
+"""Parts of sliding-mode controllers (docs/concepts/data-flow.md: "compositions, not monoliths").
 
 A sliding-mode controller here is a composition of
 

@@ -61,7 +61,7 @@ class ReachingLaw:
 
 
 class ConstantExponential(ReachingLaw):
-    """Constant plus exponential reaching law, seed 003 eq. (30) (note 003 §4):
+    """Constant plus exponential reaching law, seed 003 eq. (30):
 
         ṡ = −K_s s − K_sw φ(s),      K_s, K_sw ≥ 0 diagonal (one value per DOF)
 
@@ -92,7 +92,7 @@ class ConstantExponential(ReachingLaw):
 
 
 class PowerRate(ReachingLaw):
-    """Power-rate reaching law (Gao & Hung 1993), with an optional linear term (DESIGN.md §2):
+    """Power-rate reaching law (Gao & Hung 1993), with an optional linear term (docs/concepts/frames.md):
 
         ṡ = −k1 sig^α(s) − k2 s,      k1 > 0, k2 ≥ 0, 0 < α < 1
 
@@ -119,11 +119,11 @@ class PowerRate(ReachingLaw):
 
 
 class BiPowerFixedTime(ReachingLaw):
-    """Bi-power fixed-time reaching law of seed 004 eq. (73) (note 004 §4.3):
+    """Bi-power fixed-time reaching law of seed 004 eq. (73):
 
         ṡ = −k3 sig^λ1(s) − k4 sig^λ2(s),      k3, k4 > 0,  λ1 > 1,  0 < λ2 < 1
 
-    (seed 004 writes s^λ for sig^λ(s), note §0). The λ1 term dominates far from 0
+    (seed 004 writes s^λ for sig^λ(s)). The λ1 term dominates far from 0
     and the λ2 term near it, so the reaching time is bounded independently of s0
     (Polyakov 2012):
 
@@ -159,7 +159,7 @@ class BiPowerFixedTime(ReachingLaw):
 
 
 class AdaptivePowerVariableRate(ReachingLaw):
-    """Adaptive power + variable-rate reaching law of seed 002 eq. (15) (note 002 §7), and its eq. (20) form:
+    """Adaptive power + variable-rate reaching law of seed 002 eq. (15), and its eq. (20) form:
 
         ṡ = −k1 |s|^α φ1(s) − k2 [μ + (1 − μ) e^{−δ s²}] φ2(s)
 
@@ -169,13 +169,13 @@ class AdaptivePowerVariableRate(ReachingLaw):
     σ2 = 4). The power term dominates far from 0; the variable-rate term tends to
     k2 as s → 0 and to μ k2 as |s| → ∞ ("adaptive": its rate changes with |s|).
 
-    Reaching time with sign switching, the two-stage bound of seed 002 Appendix A
-    (note 002 §14): t1 = (|s0|^{1−α} − 1)/(k1(1 − α)) from |s0| > 1 down to 1 under
+    Reaching time with sign switching, the two-stage bound of seed 002 Appendix A:
+    t1 = (|s0|^{1−α} − 1)/(k1(1 − α)) from |s0| > 1 down to 1 under
     the power term, then t2 for |s| ≤ 1 under the variable-rate term. The paper
     prints t2 = 1/(k2(μ + (1−μ)e^{−δs²})) without saying at which s; it is read at
     s = 1, where the rate is smallest on [0, 1], which makes it a bound [recon]:
     t2 = min(|s0|, 1)/(k2(μ + (1 − μ)e^{−δ})) (1.78 s for Table 1, against the exact
-    1.43 s of note §14).
+    1.43 s of the reconstruction).
     """
 
     def __init__(self, k1, k2, alpha, mu, delta, switching_power: Switching | None = None,

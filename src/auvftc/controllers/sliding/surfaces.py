@@ -106,16 +106,16 @@ class LinearSurface(Surface):
 
 
 class PIDSurface(Surface):
-    """PID-type integral sliding surface of seed 003 eq. (27) (note 003 §4):
+    """PID-type integral sliding surface of seed 003 eq. (27):
 
         s = K_p e + K_i ∫₀ᵗ e dτ + K_d ê − K_p e(0) − K_d ê(0),     ê = η̇̂ − η̇_d   (eq. 28, typo fixed G9)
 
     with ṡ = K_p ê + K_i e + K_d ê̇ (eq. 29: the paper uses K_p ê in place of K_p ė),
     so gain K_d and drift K_p ė + K_i e, ė being whatever velocity error the
     controller has (ê in observer mode). On s ≡ 0 each channel obeys
-    K_d ë + K_p ė + K_i e = 0 (note 003 §4, from eq. 46).
+    K_d ë + K_p ė + K_i e = 0.
 
-    The integral uses a rectangle rule at the control rate [recon, note 003 §4]:
+    The integral uses a rectangle rule at the control rate [recon]:
     ``advance(e, dt)`` adds dt·e after the step, and ``reset(e0, ė0)`` freezes e(0),
     ê(0) so that s(0) = 0 (with ``zero_initial=True``, the paper's form).
 
@@ -167,7 +167,7 @@ class IntegralSurface(PIDSurface):
 
         s = ê̇ + 2Λ e + Λ² ∫₀ᵗ e dτ,      ê̇ = η̇̂ − η̇_d
 
-    (note 000 §5.1; 001 §4). The velocity error is built from the observer's
+    The velocity error is built from the observer's
     estimate η̇̂ (eq. 27), which puts the estimation error Ξ into s. ṡ₀ = 2Λ ė + Λ² e,
     gain 1; on s ≡ 0, ë + 2Λė + Λ²e = 0 (a double pole at −Λ).
 
@@ -190,7 +190,7 @@ class IntegralSurface(PIDSurface):
 
 
 class NTSMSurface(Surface):
-    """Nonsingular terminal sliding surface on a backstepping error, seed 002 eq. (13) (note 002 §6):
+    """Nonsingular terminal sliding surface on a backstepping error, seed 002 eq. (13):
 
         s = z₁ + β sig^γ(z₂),   z₁ = e,   z₂ = ė − α₁ = ė + λ₁ e   (α₁ = −λ₁ z₁),
 
@@ -200,13 +200,13 @@ class NTSMSurface(Surface):
         gain = βγ |z₂|^{γ−1},    drift = ė + gain · λ₁ ė.
 
     **Singularity (regularisation).** The gain vanishes at z₂ = 0, so the equivalent
-    control divides by it (seed 002's |z₂|^{1−γ}/(γβ), note §16.6). The gain is
+    control divides by it (seed 002's |z₂|^{1−γ}/(γβ)). The gain is
     computed as βγ max(|z₂|, ε)^{γ−1} (ε = ``eps``, default 1e-9): exact for
     |z₂| ≥ ε, and 1/gain ≤ ε^{1−γ}/(βγ) inside (≈ 1.23/(βγ) for γ = 1.01). Inside
     |z₂| < ε, (★) then holds with this regularised gain.
 
     **Seed 002's printed u₁** omits one term of the exact equivalent control: it
-    realises ṡ = law(s) − λ₁ z₁ (note §8, "u₁ leaves −λ₁z₁ in ṡ", §16.7). To build
+    realises ṡ = law(s) − λ₁ z₁. To build
     that law from these parts, command ṡ* = law(s) − λ₁ z₁.
 
     Parameters
@@ -243,7 +243,7 @@ class NTSMSurface(Surface):
 
 
 class FixedTimeSurface(Surface):
-    """Fixed-time nonsingular fast terminal surface (NCFTSM) of seed 004 eq. (57) (note 004 §4.1):
+    """Fixed-time nonsingular fast terminal surface (NCFTSM) of seed 004 eq. (57):
 
         s = e₄ + β₃ F(e₃) + β₄ sig^{r₂}(e₃) + 2β₄ e₃,      e₃ = e,  e₄ = ė
 
@@ -253,7 +253,7 @@ class FixedTimeSurface(Surface):
         F(e) = l₁ e + l₂ sig^{r₀}(e)         for |e| < ε₁,
         l₁ = (2 − r₁) ε₁^{r₁−1},  l₂ = (r₁ − 1) ε₁^{r₁−r₀},
 
-    0 < r₁ < 1, 1 < r₂ < r₀ ≤ 2, 0 < ε₁ < 1; r₀ = 2 [recon, note §4.1: the only
+    0 < r₁ < 1, 1 < r₂ < r₀ ≤ 2, 0 < ε₁ < 1; r₀ = 2 [recon: the only
     value for which F is C¹ at ±ε₁]. ṡ = ë + (β₃ F'(e) + r₂β₄|e|^{r₂−1} + 2β₄) ė, so
     gain 1 and that drift; F'(e) = r₁|e|^{r₁−1} outside, l₁ + r₀ l₂ |e|^{r₀−1} inside
     (finite everywhere: F'(0) = l₁).
@@ -261,11 +261,11 @@ class FixedTimeSurface(Surface):
     **Departure.** Eq. (58) also takes the sig^{r₁} branch when s̄ = 0 exactly; in
     floating point that happens only at rest on the reference (e = ė = 0), where
     that branch's F' = r₁·0^{r₁−1} would make ṡ₀ = ∞·0. The branch is chosen on
-    |e| alone (note §4.1 "branch on |e₃|").
+    |e| alone.
 
     ``kappa_switched=True`` is Remark 4's variant (69): r₂ replaced by
     κ = r₂ for |e| > 1 and 1 otherwise (discontinuous ∂s/∂e at |e| = 1, which the
-    paper says causes chattering; note §4.1 makes eq. 57 the default).
+    paper says causes chattering).
 
     Parameters
     ----------
@@ -321,7 +321,7 @@ class FixedTimeSurface(Surface):
         return SurfaceTerms(s, np.ones(s.shape), slope * e_dot)
 
     def convergence_time_bound(self, n: int, log_factor: float = 3.0) -> np.ndarray:
-        """Theorem 2's fixed-time bound T₁ on s = 0 (note 004 §4.1), for n channels:
+        """Theorem 2's fixed-time bound T₁ on s = 0, for n channels:
 
             T₁ ≤ 2 n^{(r₂−1)/2} / (λ_min(β₄)(r₂−1)) + ln(c λ_min(β₄)/λ_min(β₃) + 1) / ((1−r₁) λ_min(β₄))
 

@@ -16,7 +16,7 @@ class              φ(s)                                  notes
 
 `Tanh` and `WeightedTanh` are the same curve for k = 1/σ; they differ in their
 parameter. A width k → 0 gives sign(s), and a weight σ → 0 switches the term off,
-which seed 002 needs for its ambiguous σ₄ = σ₅ = 10^{±6} (note 002 §13). Seed 002
+which seed 002 needs for its ambiguous σ₄ = σ₅ = 10^{±6}. Seed 002
 eq. 19 writes tanh(σs) = (e^{σs} − e^{−σs})/(e^{σs} + e^{−σs}); it is evaluated
 with `numpy.tanh`, which equals that ratio and does not overflow for large σs.
 
@@ -28,7 +28,7 @@ broadcast against s. Functional forms with the same names in lower case
 sliding modes. Its derivative a|x|^{a−1} is singular at 0 for a < 1, and the
 companion |x|^p with p < 0 (seed 002's |z₂|^{1−γ}) is singular too; `sig_derivative`
 and `abs_pow` regularise with max(|x|, ε), which is exact for |x| ≥ ε and bounded
-by a ε^{a−1} (resp. ε^p) inside (DESIGN.md §8, issue 5 item 7).
+by a ε^{a−1} (resp. ε^p) inside (issue 5 item 7).
 """
 
 from __future__ import annotations
@@ -55,7 +55,7 @@ __all__ = [
 ]
 
 SIG_EPS = 1e-9
-"""Default regularisation ε of `sig_derivative` and `abs_pow` (seed 002 note §16.6 suggests ≈ 1e-9)."""
+"""Default regularisation ε of `sig_derivative` and `abs_pow`."""
 
 
 def param_array(value, name: str, *, positive: bool) -> np.ndarray:
@@ -120,7 +120,7 @@ def abs_pow(x: np.ndarray, p, eps: float = SIG_EPS) -> np.ndarray:
     """|x|^p elementwise, regularised as max(|x|, ε)^p where p < 0 (singular at 0).
 
     Exact for p ≥ 0 (0^0 = 1) and, for p < 0, exact for |x| ≥ ε and bounded by ε^p.
-    Seed 002 needs |z₂|^{1−γ} with γ = 1.01 (note §16.6).
+    Seed 002 needs |z₂|^{1−γ} with γ = 1.01.
     """
     ax = np.abs(np.asarray(x, dtype=float))
     p = np.asarray(p, dtype=float)
@@ -209,7 +209,7 @@ class Tanh:
 
 
 class WeightedTanh:
-    """φ(s) = tanh(σ∘s), the weighted hyperbolic tangent of seed 002 eq. 19 (note 002 §9).
+    """φ(s) = tanh(σ∘s), the weighted hyperbolic tangent of seed 002 eq. 19.
 
     Seed 002 replaces every sign(s) of its law (17) by tanh(σᵢ s) with its own
     weight per term (eq. 20; σ₁ per DOF, σ₂…σ₅ scalars, Table 1). Large σ

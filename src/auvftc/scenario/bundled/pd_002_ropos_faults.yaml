@@ -1,7 +1,7 @@
 name: pd_002_ropos_faults
 description: PD baseline under the full conditions of study 002 (RexROV as ROPOS stand-in) with its concurrent faults at t = 50 s
 paper: "002"
-# Study 002 (shared/papers/002-arl-ntsmc-ftc.md): §10 current, §11 faults, §12 set-up.
+# Study 002 (docs/methods/arl-ntsmc.md): §10 current, §11 faults, §12 set-up.
 # Reconstructions as labelled there: 30 % uncertainty read as true = 1.3 x nominal;
 # duration 100 s (not given); wavelet db4 / 3 levels / soft threshold; noise readings
 # of sensors.py; thruster 1 "failed by 75 %" read as l11 = 0.25 (the A % convention).

@@ -1,7 +1,7 @@
 name: pd_004_torpedo_faults
 description: PD baseline under the full conditions of study 004 (70 kg torpedo, reconstructed) with its actuator faults from t = 15 s
 paper: "004"
-# Study 004 (shared/papers/004-fixed-time-fteso-smc.md): §2 faults, disturbances,
+# Study 004 (docs/methods/fixed-time-fteso.md): §2 faults, disturbances,
 # uncertainty, plume; §5 set-up. Reconstructions as labelled there: the torpedo model
 # (vehicle file), true plant = 1.4 x nominal (R6), disturbances in the body frame,
 # plume (R7), per-DOF limits [600, 500, 500, 150, 150, 150] (R5), duration 200 s (§5.2),

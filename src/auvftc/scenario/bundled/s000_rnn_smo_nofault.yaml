@@ -1,7 +1,7 @@
 name: s000_rnn_smo_nofault
 description: "Study 000 without the thruster fault (the paper's fault-free comparison): RNN model-inversion SMC with the sliding-mode observer, ODIN figure-8"
 paper: "000"
-# shared/papers/000-rnn-smo-ftc.md, §6 set-up; labels as in the note:
+# docs/methods/rnn-smc-smo.md, §6 set-up; labels as in the note:
 #   vehicle      ODIN horizontal plane; every hydrodynamic number and the thruster sign
 #                pattern are placeholders [PH] (§2.7, §2.8; vehicle/library/odin.yaml),
 #                saturation ±300 N [PH] (§6.8: limits lost, ±300 N the candidate that worked).

@@ -1,10 +1,10 @@
 name: s001_asmo
 description: "Study 001: RNN integral SMC with the adaptive sliding-mode observer (pose only), ODIN figure-8, incipient 30 % fault on thruster 1 at 20 s"
 paper: "001"
-# shared/papers/001-asmo-rnn-ismc.md §6 (ODIN simulation), §4 (controller), §3 (observer), §9
+# docs/methods/asmo-rnn-ismc.md: ODIN simulation, controller, observer, parameters
 # (parameters, with the note's confidence C/H/M/L). One of three runs with the SAME controller
 # gains: s001_asmo (the proposed method), s001_hgo and s001_tsmo (comparison designs, eqs. 48–50).
-#   vehicle      ODIN horizontal plane, placeholder model [PH] (note §6 (44); vehicle/library/odin.yaml);
+#   vehicle      ODIN horizontal plane, placeholder model [PH] ((44); vehicle/library/odin.yaml);
 #                thruster matrix θ = π/4, R_z = 0.508 (C) with the reconstructed signs (45);
 #                saturation ±300 N [PH] (not given).
 #   initial      η(0) = [0.05, 0.05, 0.01], velocity 0 (C) (46).
@@ -15,17 +15,17 @@ paper: "001"
 #   current      direction π/4 (C); the process "as in [20]" has no numbers in 001: seed 000's
 #                μ = 3, ω ~ N(−1.5, 1) [src: seed 000], per-step noise reading [recon].
 #   sensors      pose only, noise-free (none given).
-#   observer     AdaptiveSlidingModeObserver, note §9 simulation values: T2 = I, L1 = 2.5 I, L2 = −0.222 I,
+#   observer     AdaptiveSlidingModeObserver simulation values: T2 = I, L1 = 2.5 I, L2 = −0.222 I,
 #                P1 = 1.1546 I, P2 = 1.4845 I (C), ρ1 = 4P1 (H), ρ2 = 50 I, κ_α = 20.5 I, ϑ = 4/5 (M),
 #                α_ϖ = 0.125 diag(1, 1, 0.4) (C); the observer's 𝓕̂ is the RNN output ŴᵀQ̂ (note (6)).
 #   controller   Λ = 5, k = 5 (C), reaching exponent 5/7 (L), Γ_W = Γ_α = Γ_β = Γ_γ = 0.5 (H),
 #                Γ_h = 150 (M), ĥ exponent 12/5 (L), φ = 0.01 (C); 6-6-3 network, x = [η, η̇ᵉ],
 #                weights U[0, 0.5] (C, seed 0). No saturation-aware reference (not in 001).
-#                Safeguard (departure; note §4 [check] recommendation): ĥ and the network are
+#                Safeguard (departure; [check] recommendation): ĥ and the network are
 #                frozen in every period whose command saturates a thruster — without it ĥ and
 #                the weights wind up in the start-up transient (the reference model alone asks
 #                for ≈ 3.5 kN) and the loop diverges.
-#   timing       T = 100 s [PH]; dt = 1e-3 s (note §10: explicit Euler at 1e-3 s); plant RK4 at 1e-3 s.
+#   timing       T = 100 s [PH]; dt = 1e-3 s; plant RK4 at 1e-3 s.
 vehicle: odin
 initial:
   eta: [0.05, 0.05, 0.0, 0.0, 0.0, 0.01]

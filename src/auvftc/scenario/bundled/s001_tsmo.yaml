@@ -1,10 +1,10 @@
 name: s001_tsmo
 description: "Study 001 comparison design (eq. 50): the same RNN integral SMC with a terminal sliding-mode observer, ODIN figure-8, incipient 30 % fault on thruster 1 at 20 s"
 paper: "001"
-# shared/papers/001-asmo-rnn-ismc.md §6 (ODIN simulation), §4 (controller), §3 (observer), §9
+# docs/methods/asmo-rnn-ismc.md: ODIN simulation, controller, observer, parameters
 # (parameters, with the note's confidence C/H/M/L). One of three runs with the SAME controller
 # gains: s001_asmo (the proposed method), s001_hgo and s001_tsmo (comparison designs, eqs. 48–50).
-#   vehicle      ODIN horizontal plane, placeholder model [PH] (note §6 (44); vehicle/library/odin.yaml);
+#   vehicle      ODIN horizontal plane, placeholder model [PH] ((44); vehicle/library/odin.yaml);
 #                thruster matrix θ = π/4, R_z = 0.508 (C) with the reconstructed signs (45);
 #                saturation ±300 N [PH] (not given).
 #   initial      η(0) = [0.05, 0.05, 0.01], velocity 0 (C) (46).
@@ -23,11 +23,11 @@ paper: "001"
 #                Λ = 5, k = 5 (C), reaching exponent 5/7 (L), Γ_W = Γ_α = Γ_β = Γ_γ = 0.5 (H),
 #                Γ_h = 150 (M), ĥ exponent 12/5 (L), φ = 0.01 (C); 6-6-3 network, x = [η, η̇ᵉ],
 #                weights U[0, 0.5] (C, seed 0). No saturation-aware reference (not in 001).
-#                Safeguard (departure; note §4 [check] recommendation): ĥ and the network are
+#                Safeguard (departure; [check] recommendation): ĥ and the network are
 #                frozen in every period whose command saturates a thruster — without it ĥ and
 #                the weights wind up in the start-up transient (the reference model alone asks
 #                for ≈ 3.5 kN) and the loop diverges.
-#   timing       T = 100 s [PH]; dt = 1e-3 s (note §10: explicit Euler at 1e-3 s); plant RK4 at 1e-3 s.
+#   timing       T = 100 s [PH]; dt = 1e-3 s; plant RK4 at 1e-3 s.
 vehicle: odin
 initial:
   eta: [0.05, 0.05, 0.0, 0.0, 0.0, 0.01]

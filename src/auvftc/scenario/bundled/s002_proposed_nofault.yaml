@@ -1,7 +1,7 @@
 name: s002_proposed_nofault
 description: seed 002's adaptive-reaching-law NTSMC (proposed method) under the conditions of study 002 (RexROV as ROPOS stand-in) without sensor or thruster faults
 paper: "002"
-# Study 002 (shared/papers/002-arl-ntsmc-ftc.md): §10 current, §11 faults, §12 set-up.
+# Study 002 (docs/methods/arl-ntsmc.md): §10 current, §11 faults, §12 set-up.
 # No-fault case of Table 2 (Fig. 4/6): current, uncertainty and sensor noise only.
 # Reconstructions as labelled there: 30 % uncertainty read as true = 1.3 x nominal;
 # duration 100 s (not given); wavelet db4 / 3 levels / soft threshold; noise readings
@@ -24,7 +24,7 @@ reference:
   omega: [0.0, 0.2, 0.0, 0.0, 0.0, 0.0]
   rate: [0.4, 0.0, 0.1, 0.0, 0.0, 0.0]
 controller:
-  # seed 002 eqs. (13)-(20), Table 1 (note §13): NTSMC + adaptive reaching law (15), weighted tanh (19)-(20),
+  # seed 002 eqs. (13)-(20), Table 1: NTSMC + adaptive reaching law (15), weighted tanh (19)-(20),
   # adaptive bounds (18) from rho_hat(0) = 0 [recon]; q4 = 1e-5, sigma4 = sigma5 = 1e-6 [recon: lost exponent signs; 1e6 saturates the thrusters]
   type: ntsmc
   switching: tanh

@@ -1,7 +1,7 @@
 name: s002_traditional_faults
 description: seed 002's 'traditional method' (NTSMC with the exponential reaching law, reconstructed) under the full conditions of study 002 (RexROV as ROPOS stand-in) with its concurrent faults at t = 50 s
 paper: "002"
-# Study 002 (shared/papers/002-arl-ntsmc-ftc.md): §10 current, §11 faults, §12 set-up.
+# Study 002 (docs/methods/arl-ntsmc.md): §10 current, §11 faults, §12 set-up.
 # Reconstructions as labelled there: 30 % uncertainty read as true = 1.3 x nominal;
 # duration 100 s (not given); wavelet db4 / 3 levels / soft threshold; noise readings
 # of sensors.py; thruster 1 "failed by 75 %" read as l11 = 0.25 (the A % convention).
@@ -23,7 +23,7 @@ reference:
   omega: [0.0, 0.2, 0.0, 0.0, 0.0, 0.0]
   rate: [0.4, 0.0, 0.1, 0.0, 0.0, 0.0]
 controller:
-  # "traditional method" [recon, note §16 item 19]: the same NTSMC (surface, u2-u4, adaptation, tanh weights of
+  # "traditional method" [recon]: the same NTSMC (surface, u2-u4, adaptation, tanh weights of
   # Table 1) with the exponential reaching law s' = -k tanh(sigma2 s) - q s; k = k2 = 0.8, q = k1 = 8 (not in the seed)
   type: ntsmc
   switching: tanh

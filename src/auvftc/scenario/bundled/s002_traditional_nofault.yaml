@@ -1,7 +1,7 @@
 name: s002_traditional_nofault
 description: seed 002's 'traditional method' (NTSMC with the exponential reaching law, reconstructed) under the conditions of study 002 (RexROV as ROPOS stand-in) without sensor or thruster faults
 paper: "002"
-# Study 002 (shared/papers/002-arl-ntsmc-ftc.md): §10 current, §11 faults, §12 set-up.
+# Study 002 (docs/methods/arl-ntsmc.md): §10 current, §11 faults, §12 set-up.
 # No-fault case of Table 2 (Fig. 4/6): current, uncertainty and sensor noise only.
 # Reconstructions as labelled there: 30 % uncertainty read as true = 1.3 x nominal;
 # duration 100 s (not given); wavelet db4 / 3 levels / soft threshold; noise readings
@@ -24,7 +24,7 @@ reference:
   omega: [0.0, 0.2, 0.0, 0.0, 0.0, 0.0]
   rate: [0.4, 0.0, 0.1, 0.0, 0.0, 0.0]
 controller:
-  # "traditional method" [recon, note §16 item 19]: the same NTSMC (surface, u2-u4, adaptation, tanh weights of
+  # "traditional method" [recon]: the same NTSMC (surface, u2-u4, adaptation, tanh weights of
   # Table 1) with the exponential reaching law s' = -k tanh(sigma2 s) - q s; k = k2 = 0.8, q = k1 = 8 (not in the seed)
   type: ntsmc
   switching: tanh

@@ -1,7 +1,7 @@
 name: s003_ismc
 description: "Study 003, Table II analogue: adaptive MIMO-ESO + integral SMC (Table I gains) on the pool robot, 0.2 s pulse at 87 s"
 paper: "003"
-# shared/papers/003-mimo-eso-ismc.md §2, §4.1, §5. Reconstructions as labelled there:
+# docs/methods/eso-ismc.md Reconstructions as labelled there:
 # nominal model (R4-R6), true plant 1.1 x nominal on M, C, D (R8), pulse [10, 10, 0, 0, 0, 0] N
 # (R7), experiment-like noise sigma = 2 mm / 0.4 deg (R9), PD structure and gains (R15, R16:
 # pole placement on M*, no model compensation, velocity by backward difference of the pose).

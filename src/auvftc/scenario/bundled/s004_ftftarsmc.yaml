@@ -1,7 +1,7 @@
 name: s004_ftftarsmc
 description: "Study 004, Table 3: FTFTARSMC (fixed-time NCFTSM + ADS + adaptive FTESO) on the 70 kg torpedo under the study's faults from t = 15 s"
 paper: "004"
-# Study 004 (shared/papers/004-fixed-time-fteso-smc.md). Conditions copied from
+# Study 004 (docs/methods/fixed-time-fteso.md). Conditions copied from
 # pd_004_torpedo_faults.yaml: §1.4 torpedo model (reconstruction R1-R5, per-DOF limits
 # [600, 500, 500, 150, 150, 150]), true plant = 1.4 x nominal (R6), tau_d in the body frame
 # (§2.3, G22), plume (R7), Table 2 generalized actuator fault before saturation (§2.1, G11),

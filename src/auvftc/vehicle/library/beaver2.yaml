@@ -11,7 +11,7 @@ description: >-
   box dimensions and mass; damping, moment arm and thrust limits are placeholders.
 sources:
   seed001: "Liu et al., 'Design and experimental validation of an adaptive sliding mode observer based fault tolerant control for underwater vehicles' (seed 001_a4d1010029760f68.txt), experiment section: 0.8 m x 0.5 m x 0.4 m, dry weight 50 kg, slightly positively buoyant, left and right thrusters"
-  note001_s5: "shared/papers/001-asmo-rnn-ismc.md §5 (Beaver 2 yaw experiment; yaw model, moment arm and limits not given)"
+  note001_s5: "docs/methods/asmo-rnn-ismc.md (Beaver 2 yaw experiment; yaw model, moment arm and limits not given)"
 dofs: [5]
 
 rigid_body:

@@ -1,5 +1,5 @@
 # ODIN hovering AUV, horizontal plane (x, y, psi).
-# No published ODIN matrices were found for this project (see shared/papers/README.md);
+# No published ODIN matrices were found for this project (docs/vehicles/odin.md);
 # every hydrodynamic number below is an invented placeholder so the model can run.
 key: odin
 name: "ODIN (horizontal plane, placeholder parameters)"
@@ -10,10 +10,10 @@ description: >-
   mounting angle and moment arm with a reconstructed sign pattern.
 sources:
   seed001: "Liu et al., 'Design and experimental validation of an adaptive sliding mode observer based fault tolerant control for underwater vehicles' (seed 001_a4d1010029760f68.txt), ODIN simulation section"
-  note000_s2_1: "shared/papers/000-rnn-smo-ftc.md (method notes on seed 000: Liu, Guo, Yang, Zhu, Shen, 'A Fault Tolerant Control Model for AUV Thrusters under the Disabled Velocity Information Condition', IAENG Int. J. Appl. Math.) §2.1 (3-DOF structure, neutral buoyancy, g = 0)"
-  note000_s2_7: "shared/papers/000-rnn-smo-ftc.md §2.7 (thruster layout, reconstructed sign pattern)"
-  note000_s2_8: "shared/papers/000-rnn-smo-ftc.md §2.8 (placeholder ODIN model)"
-  note000_s6_8: "shared/papers/000-rnn-smo-ftc.md §6.8 (saturation limits unknown; ±300 N candidate)"
+  note000_s2_1: "docs/methods/rnn-smc-smo.md (method notes on seed 000: Liu, Guo, Yang, Zhu, Shen, 'A Fault Tolerant Control Model for AUV Thrusters under the Disabled Velocity Information Condition', IAENG Int. J. Appl. Math.) §2.1 (3-DOF structure, neutral buoyancy, g = 0)"
+  note000_s2_7: "docs/methods/rnn-smc-smo.md (thruster layout, reconstructed sign pattern)"
+  note000_s2_8: "docs/methods/rnn-smc-smo.md (placeholder ODIN model)"
+  note000_s6_8: "docs/methods/rnn-smc-smo.md (saturation limits unknown; ±300 N candidate)"
 dofs: [0, 1, 5]
 
 rigid_body:

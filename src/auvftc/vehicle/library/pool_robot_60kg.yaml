@@ -1,5 +1,5 @@
 # Six-thruster pool robot of seed 003 (60 kg, 574 x 574 x 454.5 mm).
-# Nominal model exactly as in shared/papers/003-mimo-eso-ismc.md §1.5: M* read off the
+# Nominal model exactly as in docs/methods/eso-ismc.md: M* read off the
 # seed's C*(nu), D* with the reconstructed surge term, G* with W = B and r_g = [0, 0, 0.05].
 key: pool_robot_60kg
 name: "60 kg six-thruster pool robot (seed 003 nominal model)"
@@ -9,7 +9,7 @@ description: >-
   seed's Coriolis matrix; damping is the seed's with a reconstructed surge linear term.
 sources:
   seed003: "'Extended State Observer-Based Integral Sliding Mode Control for an Underwater Robot with Unknown Disturbances and Uncertain Nonlinearities' (seed 003_9c67803ce3d0d948.txt; no author/venue line in the seed): 574 x 574 x 454.5 mm, 60 kg, U_i in [-20, 20] N, D*(nu), C*(nu), L"
-  note003_s1_5: "shared/papers/003-mimo-eso-ismc.md §1.5 (R4 M*, R5 surge damping, R6 G*, repaired L) and §7 (G3-G7)"
+  note003_s1_5: "docs/methods/eso-ismc.md (R4 M*, R5 surge damping, R6 G*, repaired L) and §7 (G3-G7)"
 dofs: [0, 1, 2, 3, 4, 5]
 
 rigid_body:

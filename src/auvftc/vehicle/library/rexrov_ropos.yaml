@@ -12,7 +12,7 @@ description: >-
 sources:
   uuvsim: "UUV Simulator (github.com/uuvsimulator/uuv_simulator, Apache-2.0), uuv_descriptions/models/rexrov/urdf/rexrov_base.xacro: mass, inertia, volume, fluid density 1028, centre of buoyancy, added mass, linear and quadratic damping, thruster origins (xyz, rpy); parameters based on the SF 30k (Berg 2012; Dukan 2014)"
   seed002: "Li, Wang, Li, Liu, Chen, 'Sliding Mode Control with Adaptive-Reaching-Law-Based Fault-Tolerant Control for AUV Sensors and Thrusters', J. Mar. Sci. Eng. 2023, 11(11), 2170 (seed 002_ccaa4d8f9ee95404.txt): 8 thrusters, saturation ±900 N"
-  note002_s15: "shared/papers/002-arl-ntsmc-ftc.md §15 (RexROV stand-in, FLU to FRD conversion, thruster table)"
+  note002_s15: "docs/methods/arl-ntsmc.md (RexROV stand-in, FLU to FRD conversion, thruster table)"
 dofs: [0, 1, 2, 3, 4, 5]
 
 rigid_body:

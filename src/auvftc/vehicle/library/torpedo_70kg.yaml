@@ -1,6 +1,6 @@
 # 70 kg torpedo S-AUV of seed 004 (length > 1.7 m, diameter 0.2 m), per-DOF actuation.
 # The seed gives only length, diameter, mass and thruster limits; the model is the
-# reconstruction (R1)-(R5) of shared/papers/004-fixed-time-fteso-smc.md §1.4, built with
+# reconstruction (R1)-(R5) of docs/methods/fixed-time-fteso.md, built with
 # Fossen's prolate-spheroid recipe (PythonVehicleSimulator remus100.py / gnc.py).
 key: torpedo_70kg
 name: "70 kg torpedo S-AUV (seed 004, reconstructed model)"
@@ -10,7 +10,7 @@ description: >-
   reconstruction of the 004 note; M_RB + M_A equals the note's (R1) exactly.
 sources:
   seed004: "Chen, Liu, Zhang, Xu, 'Adaptive Disturbance-Observer-Based Continuous Sliding Mode Control for Small Autonomous Underwater Vehicles in the Trans-Atlantic Geotraverse Hydrothermal Field with Trajectory Modeling Based on the Path', J. Mar. Sci. Eng. 2022, 10(6), 721 (seed 004_0ee86c1201ff09db.txt): length > 1700 mm, diameter 200 mm, 70 kg, limits ±600/±500/±150"
-  note004_s1_4: "shared/papers/004-fixed-time-fteso-smc.md §1.4 (R1)-(R5) and §7 G2-G4, G9; recipe from github.com/cybergalactic/PythonVehicleSimulator (remus100.py, gnc.py; Fossen 2021)"
+  note004_s1_4: "docs/methods/fixed-time-fteso.md (R1)-(R5) and §7 G2-G4, G9; recipe from github.com/cybergalactic/PythonVehicleSimulator (remus100.py, gnc.py; Fossen 2021)"
 dofs: [0, 1, 2, 3, 4, 5]
 
 rigid_body:
