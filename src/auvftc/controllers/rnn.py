@@ -14,7 +14,7 @@ W (..., n_out, n_h), α (..., n_h, n_in), β (..., n_h, n_h), γ (..., n_h, n_ou
 W is stored as 000 writes it (F̂₁ = W Q, W ∈ ℝ^{3×6}); seed 001's Ŵ ∈ ℝ^{6×3} (ŷ = ŴᵀQ̂)
 is its transpose, and its laws are transposed accordingly. Seeds 000/001: 6 hidden
 neurons, 3 outputs; 000 has 4 inputs [ψ, η̂̇], 001 has 6 inputs [η, η̂̇]; every initial
-weight is drawn from U[0, 0.5] [S].
+weight is drawn from U(0, 0.5) [S].
 
 Jacobians (000 §3.2 [R], 001 eq. 7): all three hidden arguments enter the same z, so
 Q_α = Q_β = Q_γ = D = diag(Q̂ ∘ (1 − Q̂)); Q̄ and ȳ are treated as exogenous inputs
@@ -164,7 +164,7 @@ def gradient_weight_laws(weights: RNNWeights, p: RNNPass, s_paper: np.ndarray, l
     """Weight rates of seed 000 eq. 29 (recipe §10 step 10), for the paper's s (e = η_R − η).
 
     Ŵ̇ = −λ_W s Q̂ᵀ;  α̂̇ = −λ_α D Ŵᵀ s xᵀ;  β̂̇ = −λ_β D Ŵᵀ s Q̄ᵀ;  γ̂̇ = −λ_γ D Ŵᵀ s ȳᵀ, D = diag(Q̂(1 − Q̂)).
-    The seed writes ζᵀ for the input in the α̂ law; it is the network input x (note §3.1).
+    The seed writes ζᵀ for the input in the α̂ law; it is the network input x.
     """
     s = np.asarray(s_paper, dtype=float)
     dW = -_rate(lam_W) * _outer(s, p.Q)

@@ -14,7 +14,7 @@ D(ν_r)ν_r − g(η) + M_A ν̇_c. Without a current (ν_c = 0) it is the usual
 M ν̇ + C(ν)ν + D(ν)ν + g(η) = τ + τ_d, which is the nominal model the controllers and
 observers of the five studies write (each method's docstring says which form it uses).
 
-Inertial-frame model (Fossen eq. 7.190–7.192, DESIGN.md §2):
+Inertial-frame model (Fossen eq. 7.190–7.192, docs/concepts/frames.md):
 
     M_η = J⁻ᵀ M J⁻¹,  C_η = J⁻ᵀ (C(ν) − M J⁻¹ J̇) J⁻¹,  D_η = J⁻ᵀ D(ν) J⁻¹,  g_η = J⁻ᵀ g,
     M_η η̈ + C_η η̇ + D_η η̇ + g_η = J⁻ᵀ τ.
@@ -316,7 +316,7 @@ class VehicleModel:
         return 0.5 * np.einsum("...i,ij,...j->...", nu, self.mass_matrix, nu)
 
     def inertial(self, eta: np.ndarray, eta_dot: np.ndarray) -> InertialModel:
-        """M_η, C_η, D_η, g_η on the active DOFs at (η, η̇), no current (DESIGN.md §2).
+        """M_η, C_η, D_η, g_η on the active DOFs at (η, η̇), no current (docs/concepts/frames.md).
 
         η and η̇ are 6-vectors (..., 6) (inactive components ignored). The one place
         where the inertial-frame matrices are formed; every controller and observer
