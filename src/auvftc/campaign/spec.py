@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from ..scenario.yamlio import ScenarioError, format_path, line_of, load_yaml_with_lines, parse_path
+from ..scenario.yamlio import ScenarioError, format_path, line_of, load_yaml_with_lines, parse_path, set_path  # noqa: F401
 
 __all__ = ["CampaignSpec", "Campaign", "load_campaign", "Distribution", "parse_distribution", "set_path"]
 
@@ -124,23 +124,6 @@ class CampaignSpec(BaseModel):
                 if not vals:
                     raise ValueError(f"grid: {k} has no values")
         return self
-
-
-def set_path(data: dict, path: tuple, value) -> None:
-    """Set data[path] in a nested dict/list structure; every step but the last must exist."""
-    cur = data
-    for i, p in enumerate(path[:-1]):
-        try:
-            cur = cur[p]
-        except (KeyError, IndexError, TypeError):
-            raise KeyError(format_path(path[: i + 1])) from None
-    last = path[-1]
-    if isinstance(cur, list):
-        if not isinstance(last, int) or not -len(cur) <= last < len(cur):
-            raise KeyError(format_path(path))
-    elif not isinstance(cur, dict):
-        raise KeyError(format_path(path))
-    cur[last] = value
 
 
 def _merge(a: dict, b: dict) -> dict:

@@ -55,8 +55,7 @@ class Scenario:
 
         import yaml
 
-        from ..campaign.spec import set_path
-        from .yamlio import parse_path
+        from .yamlio import parse_path, set_path
 
         items = {**(overrides or {}), **changes}
         if not items:

@@ -7,7 +7,7 @@ from typing import Any
 
 import yaml
 
-__all__ = ["load_yaml_with_lines", "ScenarioError", "format_path", "line_of"]
+__all__ = ["load_yaml_with_lines", "ScenarioError", "format_path", "line_of", "set_path"]
 
 Path_ = tuple[str | int, ...]
 
@@ -88,3 +88,20 @@ def line_of(lines: dict[Path_, int], path: Path_) -> int | None:
         if path[:k] in lines:
             return lines[path[:k]]
     return None
+
+
+def set_path(data: dict, path: tuple, value) -> None:
+    """Set data[path] in a nested dict/list structure; every step but the last must exist."""
+    cur = data
+    for i, p in enumerate(path[:-1]):
+        try:
+            cur = cur[p]
+        except (KeyError, IndexError, TypeError):
+            raise KeyError(format_path(path[: i + 1])) from None
+    last = path[-1]
+    if isinstance(cur, list):
+        if not isinstance(last, int) or not -len(cur) <= last < len(cur):
+            raise KeyError(format_path(path))
+    elif not isinstance(cur, dict):
+        raise KeyError(format_path(path))
+    cur[last] = value
