@@ -1,13 +1,19 @@
 """The `auvftc` command line.
 
 Exit status: 0 success, 1 a run diverged, 2 bad input (malformed scenario, unknown
-name, unreadable file). Bad input is reported as one line on stderr, never a traceback.
+name, unreadable file, unusable output folder), 3 the Dask cluster was lost (or had
+no workers for too long), 130 interrupted by SIGINT (Ctrl-C), 143 by SIGTERM. Bad input
+is reported as one line on stderr, never a traceback, before anything is simulated or
+written.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
+import signal
 import sys
+import threading
 import time
 from pathlib import Path
 from typing import Optional
@@ -25,8 +31,45 @@ err_console = Console(stderr=True)
 
 
 def _fail(msg: str, code: int = 2):
-    err_console.print(f"[red]error:[/red] {msg}", highlight=False, soft_wrap=True)
+    from rich.markup import escape
+
+    err_console.print(f"[red]error:[/red] {escape(str(msg))}", highlight=False, soft_wrap=True)
     raise typer.Exit(code)
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread like Ctrl-C's KeyboardInterrupt."""
+
+
+@contextlib.contextmanager
+def _stop_on_signals(message: str):
+    """SIGINT and SIGTERM stop the command with `message` on stderr and exit status 130 / 143."""
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        def on_term(signum, frame):
+            raise Terminated()
+
+        previous = signal.signal(signal.SIGTERM, on_term)
+    try:
+        yield
+    except KeyboardInterrupt as exc:
+        from rich.markup import escape
+
+        err_console.print(f"interrupted: {escape(message)}", highlight=False, soft_wrap=True)
+        raise typer.Exit(143 if isinstance(exc, Terminated) else 130) from None
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _set_memory_limit(gb: Optional[float]) -> None:
+    if gb is None:
+        return
+    if not (np.isfinite(gb) and gb > 0):
+        _fail(f"--max-memory: must be a positive number of GB, got {gb}")
+    from .scenario.build import MEMORY_ENV
+
+    os.environ[MEMORY_ENV] = repr(float(gb))  # also read by local campaign workers
 
 
 def _fmt(x) -> str:
@@ -95,15 +138,25 @@ def run(
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="write each run's time series (netCDF) and metrics (JSON) here"),
     fault_effect: bool = typer.Option(False, "--fault-effect", help="also run each scenario without its faults and compare"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
+    max_memory: Optional[float] = typer.Option(None, "--max-memory", help="largest log allocation allowed, GB (default 8)"),
 ):
     """Simulate scenarios and print their metrics (side by side when there are several)."""
+    with _stop_on_signals("nothing more was simulated or saved"):
+        _run(scenarios, out, fault_effect, quiet, max_memory)
+
+
+def _run(scenarios, out, fault_effect, quiet, max_memory):
     from rich.progress import Progress
 
     from .scenario import ScenarioError, load_scenario
     from .scenario.build import build
+    from .storage import OutputError, check_out_folder, inside, safe_name
 
+    _set_memory_limit(max_memory)
     jobs = []
     try:
+        if out is not None:
+            check_out_folder(out)
         for name in scenarios:
             sc = load_scenario(name)
             jobs.append((sc, build(sc)))
@@ -129,7 +182,10 @@ def run(
         if str(res.status) != "ok":
             console.print(f"[yellow]{res.reason}[/yellow]; metrics cover the valid span only", highlight=False)
         if out is not None:
-            path = res.save(Path(out) / f"{sc.name.replace(' ', '_').replace('(', '').replace(')', '')}.nc")
+            try:
+                path = res.save(inside(Path(out), safe_name(sc.name) + ".nc"))
+            except (OutputError, OSError) as exc:
+                _fail(f"--out {out}: {exc}")
             console.print(f"saved {path}")
         results.append((sc, res))
     if len(results) == 1:
@@ -152,7 +208,9 @@ def validate(scenarios: list[str] = typer.Argument(..., help="scenario files or 
             load_scenario(s)
             console.print(f"{s}: ok")
         except (ScenarioError, ValueError, OSError) as exc:
-            err_console.print(f"[red]error:[/red] {exc}", highlight=False, soft_wrap=True)
+            from rich.markup import escape
+
+            err_console.print(f"[red]error:[/red] {escape(str(exc))}", highlight=False, soft_wrap=True)
             bad += 1
     if bad:
         raise typer.Exit(2)
@@ -269,48 +327,66 @@ app.add_typer(campaign_app, name="campaign")
 def campaign_run(
     spec: str = typer.Argument(..., help="campaign YAML file or bundled campaign name"),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="output folder (default results/<campaign name>)"),
-    resume: bool = typer.Option(False, "--resume", help="skip batches already on disk"),
+    resume: bool = typer.Option(False, "--resume", help="continue the campaign in --out: skip intact batches, recompute damaged ones"),
+    force_new: bool = typer.Option(False, "--force-new", help="delete the batches already in --out and start over"),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address, e.g. tcp://127.0.0.1:8786"),
-    workers: Optional[int] = typer.Option(None, "--workers", help="local worker processes (default: all cores)"),
-    batch_size: Optional[int] = typer.Option(None, "--batch-size", help="override the spec's batch size"),
+    workers: Optional[int] = typer.Option(None, "--workers", min=1, help="local worker processes (default: all cores)"),
+    batch_size: Optional[int] = typer.Option(None, "--batch-size", min=1, help="override the spec's batch size"),
+    wait_workers: float = typer.Option(60.0, "--wait-workers", min=0.0, help="with --scheduler: seconds to wait for the scheduler and for a worker before giving up (exit 3)"),
+    max_memory: Optional[float] = typer.Option(None, "--max-memory", help="largest log allocation allowed per batch, GB (default 8)"),
 ):
     """Run a campaign; every finished batch is stored at once, so Ctrl-C loses at most the running batches."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
-    from .campaign.runner import run_campaign
+    from .campaign.runner import ClusterLost, run_campaign
     from .campaign.spec import load_campaign
     from .scenario import ScenarioError
+    from .storage import check_out_folder, safe_name
 
+    if resume and force_new:
+        _fail("--resume and --force-new: choose one")
+    _set_memory_limit(max_memory)
     try:
-        camp = load_campaign(spec)
+        camp = load_campaign(spec, batch_size=batch_size)
+        out = out or Path("results") / safe_name(camp.spec.name)
+        check_out_folder(out)
     except (ScenarioError, ValueError, OSError) as exc:
         _fail(str(exc))
-    out = out or Path("results") / camp.spec.name
+    if scheduler:
+        import logging
+
+        logging.getLogger("distributed").setLevel(logging.CRITICAL)  # a lost scheduler is one line (exit 3), not pages of logs
     total = camp.n_runs * len(camp.spec.methods)
-    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[rate]}"),
-                  TimeElapsedColumn(), TimeRemainingColumn(), console=err_console) as prog:
-        task = prog.add_task(camp.spec.name, total=total, rate="")
-        start = {"done": 0}
+    with _stop_on_signals(f"finished batches are in {out}; continue with --resume"):
+        with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[rate]}"),
+                      TimeElapsedColumn(), TimeRemainingColumn(), console=err_console) as prog:
+            task = prog.add_task(camp.spec.name, total=total, rate="")
+            start = {"done": 0}
 
-        def on_batch(b, done, elapsed):
-            if b < 0:
-                start["done"] = done
-            rate = (done - start["done"]) / elapsed if elapsed > 0 else 0.0
-            prog.update(task, completed=done, rate=f"{rate:.2f} runs/s")
+            def on_batch(b, done, elapsed):
+                if b < 0:
+                    start["done"] = done
+                rate = (done - start["done"]) / elapsed if elapsed > 0 else 0.0
+                prog.update(task, completed=done, rate=f"{rate:.2f} runs/s")
 
-        try:
-            info = run_campaign(camp.file, out, resume=resume, scheduler=scheduler, workers=workers,
-                                batch_size=batch_size, on_batch=on_batch)
-        except KeyboardInterrupt:
-            prog.stop()
-            err_console.print(f"interrupted: finished batches are in {out}; continue with --resume")
-            raise typer.Exit(130)
-        except (ScenarioError, ValueError, OSError) as exc:
-            prog.stop()
-            _fail(str(exc))
+            def on_note(text):
+                from rich.markup import escape
+
+                prog.console.print(escape(text), highlight=False, soft_wrap=True)
+
+            try:
+                info = run_campaign(camp, out, resume=resume, force_new=force_new, scheduler=scheduler, workers=workers,
+                                    batch_size=batch_size, wait_workers=wait_workers, on_batch=on_batch, on_note=on_note)
+            except ClusterLost as exc:
+                prog.stop()
+                _fail(f"{exc}; finished batches are in {out}; continue with --resume", code=3)
+            except (ScenarioError, ValueError, OSError) as exc:
+                prog.stop()
+                _fail(str(exc))
+    redo = f", {len(info['recomputed'])} damaged batches recomputed" if info["recomputed"] else ""
     console.print(
         f"{camp.spec.name}: {info['run_now']} runs in {info['wall_time_s']:.1f} s "
-        f"({info['run_now'] / max(info['wall_time_s'], 1e-9):.2f} runs/s); {info['skipped']} of {info['batches']} batches were already done; "
+        f"({info['run_now'] / max(info['wall_time_s'], 1e-9):.2f} runs/s); {info['skipped']} of {info['batches']} batches were already done{redo}; "
         f"results in {out}",
         highlight=False,
     )

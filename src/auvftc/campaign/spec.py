@@ -21,18 +21,25 @@ swept. Distributions: ``uniform(a, b)``, ``loguniform(a, b)``, ``normal(mean, st
 ``integers(a, b)`` (inclusive), ``choice([v1, v2, ...])``.
 
 Paired comparison: run i draws its parameter values and its scenario seed from its own
-generator ``default_rng(SeedSequence(seed).spawn(N)[i])`` — independent of batching and
-executor — and every method uses the same draws for run i.
+generator ``default_rng(SeedSequence(seed, spawn_key=(i,)))`` (the i-th child of
+``SeedSequence(seed).spawn(N)``, made without spawning the others) — independent of
+batching, executor and N — and every method uses the same draws for run i. Draws and
+grid points are made per run when a batch needs them, so a large N costs nothing at
+load time; N and the grid size are bounded by `MAX_RUNS`.
+
+Relative file names (``base:``, a method given as a scenario file) are resolved against
+the campaign file's folder, and the relative file names inside a scenario (its vehicle
+file, tables) against that scenario file's folder, so a campaign runs the same from any
+working directory and on any worker.
 """
 
 from __future__ import annotations
 
 import ast
 import copy
-import itertools
+import math
 import re
-from dataclasses import dataclass
-from functools import cached_property
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -41,7 +48,9 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from ..scenario.yamlio import ScenarioError, format_path, line_of, load_yaml_with_lines, parse_path
 
-__all__ = ["CampaignSpec", "Campaign", "load_campaign", "Distribution", "parse_distribution", "set_path"]
+__all__ = ["CampaignSpec", "Campaign", "load_campaign", "Distribution", "parse_distribution", "set_path", "MAX_RUNS"]
+
+MAX_RUNS = 10**7  # runs of one campaign (or grid points): beyond this the folder alone is unmanageable
 
 _DIST_RE = re.compile(r"^\s*(uniform|loguniform|normal|integers|choice)\s*\((.*)\)\s*$", re.S)
 
@@ -81,10 +90,21 @@ def parse_distribution(text: str) -> Distribution:
     if kind == "choice":
         if len(args) != 1 or not isinstance(args[0], (list, tuple)) or not args[0]:
             raise ValueError(f"choice: needs one non-empty list, got {inner!r}")
+        bad = [x for x in args[0] if isinstance(x, float) and not math.isfinite(x)]
+        if bad:
+            raise ValueError(f"choice: values must be finite, got {bad[0]}")
         return Distribution(kind, (list(args[0]),))
     if len(args) != 2 or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in args):
         raise ValueError(f"{kind}: needs two numbers, got {inner!r}")
     a, b = args
+    if not all(math.isfinite(x) for x in args):
+        raise ValueError(f"{kind}: arguments must be finite, got ({a}, {b})")
+    if kind == "integers" and not all(isinstance(x, int) and abs(x) < 2**62 for x in args):
+        raise ValueError(f"integers: needs two integers (below 2**62 in size), got ({a}, {b})")
+    if kind == "uniform" and not math.isfinite(float(b) - float(a)):
+        raise ValueError(f"uniform: the range ({a}, {b}) is too wide to draw from (b − a overflows)")
+    if kind == "normal" and not math.isfinite(abs(float(a)) + 40.0 * float(b)):
+        raise ValueError(f"normal: ({a}, {b}) is too wide: draws could overflow to infinity")
     if kind in ("uniform", "integers") and not a <= b:
         raise ValueError(f"{kind}: lower bound {a} is above upper bound {b}")
     if kind == "loguniform" and not 0 < a <= b:
@@ -102,7 +122,7 @@ class CampaignSpec(BaseModel):
     methods: dict[str, dict[str, Any] | str] = Field(min_length=1)
     parameters: dict[str, str] = Field(default_factory=dict)
     grid: dict[str, list[Any]] | None = None
-    runs: int = Field(default=10, ge=1)
+    runs: int = Field(default=10, ge=1, le=MAX_RUNS)
     seed: int = Field(default=0, ge=0)
     batch_size: int = Field(default=8, ge=1)
     timeseries: bool = False
@@ -120,9 +140,16 @@ class CampaignSpec(BaseModel):
         if self.grid is not None and self.parameters:
             raise ValueError("grid: give either randomised parameters or a grid, not both")
         if self.grid is not None:
+            n = 1
             for k, vals in self.grid.items():
                 if not vals:
                     raise ValueError(f"grid: {k} has no values")
+                bad = [x for x in vals if isinstance(x, float) and not math.isfinite(x)]
+                if bad:
+                    raise ValueError(f"grid: {k}: values must be finite, got {bad[0]}")
+                n *= len(vals)
+            if n > MAX_RUNS:
+                raise ValueError(f"grid: {n} grid points, above the limit of {MAX_RUNS} runs per campaign")
         return self
 
 
@@ -160,6 +187,7 @@ class Campaign:
     base_data: dict
     method_data: dict[str, dict]
     distributions: dict[tuple, Distribution]
+    sources: dict[str, str] = field(default_factory=dict)  # every file read to make the rows -> its text
 
     @property
     def n_runs(self) -> int:
@@ -170,18 +198,19 @@ class Campaign:
             return n
         return self.spec.runs
 
-    @cached_property
-    def _run_seeds(self) -> list[np.random.SeedSequence]:
-        return np.random.SeedSequence(self.spec.seed).spawn(self.n_runs)
-
     def run_parameters(self, i: int) -> tuple[dict[str, Any], int]:
         """Parameter values of run i and its scenario seed (the same for every method)."""
-        rng = np.random.default_rng(self._run_seeds[i])
+        if not 0 <= i < self.n_runs:
+            raise IndexError(f"run {i} is not in 0..{self.n_runs - 1}")
+        rng = np.random.default_rng(np.random.SeedSequence(self.spec.seed, spawn_key=(i,)))
         values: dict[str, Any] = {}
         if self.spec.grid is not None:
-            keys = list(self.spec.grid)
-            combo = list(itertools.product(*(self.spec.grid[k] for k in keys)))[i]
-            values = dict(zip(keys, combo))
+            rest = i  # grid point i of the Cartesian product, last key fastest (itertools.product order)
+            for key in reversed(list(self.spec.grid)):
+                vals = self.spec.grid[key]
+                rest, j = divmod(rest, len(vals))
+                values[key] = vals[j]
+            values = dict(reversed(values.items()))
         else:
             for key in sorted(self.spec.parameters):
                 values[key] = self.distributions[parse_path(key)].draw(rng)
@@ -198,20 +227,64 @@ class Campaign:
         return data
 
 
-def load_campaign(path: str | Path) -> Campaign:
-    """Load and validate a campaign file (errors name the key and the file line)."""
+def _scenario_ref(value: str, folder: Path) -> str:
+    """A scenario named in a campaign file: a bundled name as is, a file name relative to `folder`."""
+    p = Path(value)
+    if p.is_absolute():
+        return value
+    cand = folder / p
+    if p.suffix in (".yaml", ".yml") or "/" in value or cand.exists():
+        return str(cand)
+    return value
+
+
+def _referenced_files(data: dict) -> list[str]:
+    """Files a scenario's data reads when built: a vehicle file and disturbance tables."""
+    out = []
+    veh = data.get("vehicle")
+    name = veh.get("name") if isinstance(veh, dict) else veh
+    if isinstance(name, str) and Path(name).suffix in (".yaml", ".yml"):
+        out.append(name)
+    for d in (data.get("environment") or {}).get("disturbances") or []:
+        if isinstance(d, dict) and isinstance(d.get("path"), str):
+            out.append(d["path"])
+    return out
+
+
+def _scenario_data(sc) -> dict:
+    """The data of a loaded scenario with its relative file names resolved against its folder."""
+    import yaml
+
+    from ..scenario.build import resolve_paths
+
+    data = yaml.load(sc.text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+    return resolve_paths(data, sc.folder) if sc.folder is not None else data
+
+
+def load_campaign(path: str | Path, *, check_memory: bool = True, batch_size: int | None = None) -> Campaign:
+    """Load and validate a campaign file (errors name the key and the file line).
+
+    With `check_memory`, a batch whose logs would exceed the memory limit
+    (`scenario.build.check_log_size`, for `batch_size` runs, default the spec's) is
+    refused here.
+    """
     import yaml
 
     from ..scenario import load_scenario, scenario_from_text
+    from ..scenario.build import check_log_size, resolve_paths
 
     path = Path(path)
     if not path.is_file():
         res = Path(__file__).parent / "bundled" / f"{path}.yaml"
-        if not res.is_file():
-            raise ScenarioError("no such campaign file (or bundled campaign)", file=str(path))
+        if path.exists() or not res.is_file():
+            raise ScenarioError("not a file" if path.exists() else "no such campaign file (or bundled campaign)", file=str(path))
         path = res
-    text = path.read_text()
+    try:
+        text = path.read_text()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError(f"cannot read the file: {exc}", file=str(path)) from None
     data, lines = load_yaml_with_lines(text, str(path))
+    folder = path.resolve().parent
 
     def err(msg, loc=()):
         return ScenarioError(msg, file=str(path), path=tuple(loc), line=line_of(lines, tuple(loc)))
@@ -223,12 +296,22 @@ def load_campaign(path: str | Path) -> Campaign:
     except ValidationError as exc:
         e = exc.errors()[0]
         msg = {"extra_forbidden": "unknown key", "missing": "missing required key"}.get(e["type"], e["msg"])
-        raise err(msg.removeprefix("Value error, "), e["loc"]) from None
-    try:
-        base_sc = load_scenario(spec.base)
-    except ScenarioError as exc:
-        raise err(f"base scenario: {exc}", ("base",)) from None
-    base_data = yaml.safe_load(base_sc.text)
+        if e["type"] not in ("extra_forbidden", "missing") and "input" in e and not isinstance(e["input"], (dict, list)):
+            msg += f" (got {e['input']!r})"
+        loc = tuple(p for p in e["loc"] if not (isinstance(p, str) and "[" in p))
+        raise err(msg.removeprefix("Value error, "), loc) from None
+    sources = {str(path.resolve()): text}
+
+    def scenario(ref: str, loc: tuple, what: str):
+        try:
+            sc = load_scenario(_scenario_ref(ref, folder))
+        except ScenarioError as exc:
+            raise err(f"{what}: {exc}", loc) from None
+        sources[str(Path(sc.folder or ".", Path(sc.file).name))] = sc.text
+        return sc
+
+    base_sc = scenario(spec.base, ("base",), "base scenario")
+    base_data = _scenario_data(base_sc)
     dists: dict[tuple, Distribution] = {}
     for key, text_d in spec.parameters.items():
         try:
@@ -238,12 +321,9 @@ def load_campaign(path: str | Path) -> Campaign:
     method_data = {}
     for label, overrides in spec.methods.items():
         if isinstance(overrides, str):
-            try:
-                mdata = yaml.safe_load(load_scenario(overrides).text)
-            except ScenarioError as exc:
-                raise err(f"method {label!r}: {exc}", ("methods", label)) from None
+            mdata = _scenario_data(scenario(overrides, ("methods", label), f"method {label!r}"))
         else:
-            mdata = _merge(base_data, overrides)
+            mdata = _merge(base_data, resolve_paths(overrides, folder))
         method_data[label] = mdata
         # every randomised path must exist in every method's scenario
         for key in list(spec.parameters) + list(spec.grid or {}):
@@ -252,14 +332,27 @@ def load_campaign(path: str | Path) -> Campaign:
             except KeyError as exc:
                 raise err(f"no such scenario key {exc.args[0]!r} in method {label!r}", ("parameters" if key in spec.parameters else "grid", key)) from None
         try:
-            scenario_from_text(yaml.safe_dump(mdata, allow_unicode=True), f"{path}#methods.{label}")
+            scenario_from_text(yaml.safe_dump(mdata, allow_unicode=True), f"{path}#methods.{label}", check_memory=False)
         except ScenarioError as exc:
             raise err(f"method {label!r}: {exc.message if exc.path == '' else exc.path + ': ' + exc.message}", ("methods", label)) from None
-    camp = Campaign(spec, str(path), text, base_data, method_data, dists)
+        for f in _referenced_files(mdata):
+            try:
+                sources[str(Path(f).resolve())] = Path(f).read_text()
+            except (OSError, UnicodeDecodeError):
+                pass  # a missing file was reported by the build above, or is not read by this scenario
+    camp = Campaign(spec, str(path), text, base_data, method_data, dists, sources)
     # draw run 0 once so that impossible values (e.g. a negative magnitude) surface now
     for label in spec.methods:
         try:
-            scenario_from_text(yaml.safe_dump(camp.scenario_data(label, 0), allow_unicode=True), f"{path}#run0.{label}")
+            sc = scenario_from_text(yaml.safe_dump(camp.scenario_data(label, 0), allow_unicode=True), f"{path}#run0.{label}", check_memory=False)
         except ScenarioError as exc:
             raise err(f"run 0 of method {label!r} is invalid: {exc.path + ': ' if exc.path else ''}{exc.message}", ("parameters",)) from None
+        if check_memory:
+            from ..scenario.build import build
+
+            n = min(batch_size or spec.batch_size, camp.n_runs)
+            try:
+                check_log_size(sc, build(sc).nominal.m, batch=n, record="all" if spec.timeseries else "metrics")
+            except ScenarioError as exc:
+                raise err(f"method {label!r}, a batch of {n} runs: {exc.path}: {exc.message}", ("batch_size",)) from None
     return camp

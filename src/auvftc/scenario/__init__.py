@@ -23,6 +23,7 @@ class Scenario:
     file: str
     text: str
     lines: dict = field(default_factory=dict, repr=False)
+    folder: str | None = None  # relative file names in the scenario (vehicle, tables) are resolved against it
 
     @property
     def name(self) -> str:
@@ -48,23 +49,33 @@ def list_scenarios() -> dict[str, str]:
     return out
 
 
-def scenario_from_text(text: str, file: str = "<scenario>", *, check: bool = True) -> Scenario:
-    """Parse and validate scenario YAML text; with `check`, also build its components once."""
+def scenario_from_text(
+    text: str, file: str = "<scenario>", *, check: bool = True, folder: str | None = None, check_memory: bool = True
+) -> Scenario:
+    """Parse and validate scenario YAML text; with `check`, also build its components once.
+
+    `folder` is where the relative file names in the text are resolved (the scenario
+    file's folder; None: the text names no relative files, or they are relative to the
+    current directory). With `check` (and `check_memory`), a run whose logs would exceed
+    the memory limit (`scenario.build.check_log_size`) is refused before anything is allocated.
+    """
     data, lines = load_yaml_with_lines(text, file)
     if not isinstance(data, dict):
         raise ScenarioError("a scenario file must be a mapping of keys to values", file=file, line=1)
-    stub = Scenario(ScenarioModel.model_construct(), file, text, lines)
+    stub = Scenario(ScenarioModel.model_construct(), file, text, lines, folder)
     try:
         model = ScenarioModel.model_validate(data)
     except ValidationError as exc:
         from .build import pydantic_error
 
         raise pydantic_error(exc, stub) from None
-    sc = Scenario(model, file, text, lines)
+    sc = Scenario(model, file, text, lines, folder)
     if check:
-        from .build import build
+        from .build import build, check_log_size
 
-        build(sc)
+        built = build(sc)
+        if check_memory:
+            check_log_size(sc, built.nominal.m)
     return sc
 
 
@@ -73,11 +84,15 @@ def load_scenario(path_or_name: str | Path) -> Scenario:
     p = Path(path_or_name)
     if p.suffix in (".yaml", ".yml") or p.exists():
         if not p.is_file():
-            raise ScenarioError("no such scenario file", file=str(p))
-        return scenario_from_text(p.read_text(), str(p))
+            raise ScenarioError("no such scenario file" if not p.exists() else "not a file", file=str(p))
+        try:
+            text = p.read_text()
+        except (OSError, UnicodeDecodeError) as exc:
+            raise ScenarioError(f"cannot read the file: {exc}", file=str(p)) from None
+        return scenario_from_text(text, str(p), folder=str(p.resolve().parent))
     res = _bundled_dir() / f"{path_or_name}.yaml"
     if not res.is_file():
         raise ScenarioError(
             f"unknown scenario {str(path_or_name)!r}; bundled scenarios: {', '.join(list_scenarios()) or '(none)'}"
         )
-    return scenario_from_text(res.read_text(), f"{path_or_name}.yaml")
+    return scenario_from_text(res.read_text(), f"{path_or_name}.yaml", folder=str(res.parent))

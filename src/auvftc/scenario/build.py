@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import inspect
+import math
+import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,7 +22,94 @@ from ..vehicle import DOF_NAMES, VehicleModel, load_vehicle
 from .registry import REGISTRIES
 from .yamlio import ScenarioError, parse_path
 
-__all__ = ["Built", "build", "pydantic_error"]
+__all__ = ["Built", "build", "pydantic_error", "log_bytes", "check_log_size", "memory_limit", "resolve_file", "resolve_paths"]
+
+MEMORY_ENV = "AUVFTC_MAX_MEMORY"  # GB; the CLI's --max-memory sets it (also for local campaign workers)
+DEFAULT_MEMORY_LIMIT = 8 * 2**30
+
+
+def memory_limit() -> int:
+    """Largest log allocation allowed, in bytes: $AUVFTC_MAX_MEMORY (GB) or 8 GiB."""
+    text = os.environ.get(MEMORY_ENV)
+    if not text:
+        return DEFAULT_MEMORY_LIMIT
+    try:
+        gb = float(text)
+    except ValueError:
+        raise ValueError(f"${MEMORY_ENV}: must be a number of GB, got {text!r}") from None
+    if not (math.isfinite(gb) and gb > 0):
+        raise ValueError(f"${MEMORY_ENV}: must be a positive number of GB, got {text!r}")
+    return int(gb * 2**30)
+
+
+def log_bytes(model, n_thrusters: int, batch: int = 1, record: str = "all") -> tuple[int, int, int]:
+    """Estimate of the memory the logs of `batch` runs of `model` take: (bytes, samples, values per sample).
+
+    Samples = duration / dt_control + 1. Values per sample (float64) count the series
+    `simulation.run_loop` keeps: with ``record="all"`` η, ν, η_d, η̇_d, τ (6 each), u_cmd and
+    u_applied (m each), the environment (9), sensor readings raw and filtered (12 each),
+    observer estimates (18) and controller diagnostics (12, an allowance); with
+    ``record="metrics"`` η, η_d and u_applied, plus ν, u_cmd, τ, the environment and the
+    estimates for observer runs. An upper estimate, made before anything is allocated.
+    """
+    samples = int(round(model.timing.duration / model.timing.dt_control)) + 1
+    m = int(n_thrusters)
+    observer = model.observer is not None
+    if record == "all":
+        values = 30 + 2 * m + 9 + (24 if model.sensors.suite else 0) + (18 if observer else 0) + 12
+    else:
+        values = 12 + m + ((12 + m + 9 + 18) if observer else 0)
+    return samples * int(batch) * values * 8, samples, values
+
+
+def _human(n: float) -> str:
+    for unit in ("bytes", "KiB", "MiB", "GiB", "TiB", "PiB"):
+        if n < 1024 or unit == "PiB":
+            return f"{n:.0f} {unit}" if unit == "bytes" else f"{n:.1f} {unit}"
+        n /= 1024
+    return f"{n:.1f} EiB"  # pragma: no cover
+
+
+def check_log_size(scenario, n_thrusters: int, batch: int = 1, record: str = "all", limit: int | None = None) -> None:
+    """Refuse, before allocating, a run (or batch) whose logs would exceed the memory limit."""
+    limit = memory_limit() if limit is None else limit
+    need, samples, values = log_bytes(scenario.model, n_thrusters, batch, record)
+    if need > limit:
+        runs = f" × {batch} runs" if batch > 1 else ""
+        raise scenario.error(
+            f"the logs need about {_human(need)} ({samples} samples{runs} × {values} values × 8 bytes; "
+            f"duration {scenario.model.timing.duration:g} s, dt_control {scenario.model.timing.dt_control:g} s), "
+            f"above the limit of {_human(limit)}; shorten the run, or raise the limit with --max-memory GB",
+            ("timing", "duration"),
+        )
+
+
+def resolve_file(value: str, folder) -> str:
+    """A file name relative to `folder` (the folder of the file that names it); names without a
+    suffix or a separator (bundled vehicles, scenarios) and absolute paths are returned as they are."""
+    p = Path(value)
+    if folder is None or p.is_absolute() or not (p.suffix in (".yaml", ".yml", ".csv", ".txt", ".nc") or "/" in value or os.sep in value):
+        return value
+    return str(Path(folder) / p)
+
+
+def resolve_paths(data: dict, folder) -> dict:
+    """Scenario data (or a partial override of it) with its file names resolved against `folder`:
+    the vehicle file and every disturbance's `path`."""
+    import copy
+
+    out = copy.deepcopy(data)
+    veh = out.get("vehicle")
+    if isinstance(veh, str):
+        out["vehicle"] = resolve_file(veh, folder)
+    elif isinstance(veh, dict) and isinstance(veh.get("name"), str):
+        veh["name"] = resolve_file(veh["name"], folder)
+    env = out.get("environment")
+    if isinstance(env, dict) and isinstance(env.get("disturbances"), list):
+        for d in env["disturbances"]:
+            if isinstance(d, dict) and isinstance(d.get("path"), str) and not Path(d["path"]).is_absolute():
+                d["path"] = str(Path(folder) / d["path"])
+    return out
 
 _MSG = {
     "extra_forbidden": "unknown key",
@@ -176,20 +265,22 @@ def _check_onset(scenario, obj, path: tuple, duration: float) -> None:
 
 def _resolve_path(scenario, params: dict) -> dict:
     """Make a relative `path` parameter relative to the scenario file's folder."""
-    if "path" in params and isinstance(params["path"], str):
-        p = Path(params["path"])
-        if not p.is_absolute() and scenario.file and Path(scenario.file).parent.exists():
-            params = {**params, "path": str(Path(scenario.file).parent / p)}
+    folder = getattr(scenario, "folder", None)
+    if "path" in params and isinstance(params["path"], str) and folder is not None and not Path(params["path"]).is_absolute():
+        params = {**params, "path": str(Path(folder) / params["path"])}
     return params
 
 
 def build(scenario) -> Built:
     """Components of `scenario` (a `Scenario`); raises `ScenarioError` naming key and line."""
     m = scenario.model
+    vpath = ("vehicle", "name")
     try:
-        nominal = load_vehicle(m.vehicle.name)
-    except ValueError as exc:
-        raise scenario.error(str(exc), ("vehicle", "name")) from None
+        nominal = load_vehicle(resolve_file(m.vehicle.name, getattr(scenario, "folder", None)))
+    except ScenarioError as exc:  # the vehicle file itself is malformed: its own file, line and key
+        raise scenario.error(f"in vehicle file {exc}", vpath) from None
+    except (ValueError, OSError) as exc:
+        raise scenario.error(str(exc), vpath) from None
     seeds = np.random.SeedSequence(m.seed).spawn(2)  # [plant uncertainty, run noise]
     plant = nominal
     if m.vehicle.uncertainty is not None:

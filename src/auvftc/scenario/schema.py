@@ -3,6 +3,12 @@
 Structure checks live here (pydantic, unknown keys rejected); checks that need
 the vehicle (gain lengths, active DOFs, thruster indices) are made when the
 scenario's components are built, in `scenario.build`. Both report the key path.
+
+Every number must be finite (NaN and ±inf are rejected wherever they appear, also
+among a component's parameters), the timing must give a sane number of steps
+(`MAX_CONTROL_STEPS`, `MAX_SUBSTEPS`; the memory the logs need is estimated in
+`scenario.build.log_bytes`), and the initial state must lie inside the divergence
+limits (a run that starts diverged is an input error, not a result).
 """
 
 from __future__ import annotations
@@ -12,18 +18,54 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-__all__ = ["ScenarioModel", "ComponentSpec", "TimingSpec"]
+__all__ = ["ScenarioModel", "ComponentSpec", "TimingSpec", "MAX_CONTROL_STEPS", "MAX_SUBSTEPS"]
+
+MAX_CONTROL_STEPS = 10**9  # duration / dt_control: a billion control steps is far beyond any run
+MAX_SUBSTEPS = 10**4  # dt_control / dt_plant
+
+
+def _first_non_finite(v, path=()):
+    """Key path of the first NaN or ±inf float inside nested dicts / lists, else None."""
+    if isinstance(v, float) and not math.isfinite(v):
+        return path
+    if isinstance(v, dict):
+        items = v.items()
+    elif isinstance(v, (list, tuple)):
+        items = enumerate(v)
+    else:
+        return None
+    for k, x in items:
+        p = _first_non_finite(x, path + (k,))
+        if p is not None:
+            return p
+    return None
+
+
+def _reject_non_finite(extra: dict) -> None:
+    bad = _first_non_finite(extra)
+    if bad is not None:
+        from .yamlio import format_path
+
+        value = extra
+        for k in bad:
+            value = value[k]
+        raise ValueError(f"{format_path(bad)}: must be a finite number, got {value}")
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 class ComponentSpec(BaseModel):
     """``{type: NAME, <parameters of that component>}``; parameters are checked against the registry."""
 
-    model_config = ConfigDict(extra="allow")
+    model_config = ConfigDict(extra="allow", allow_inf_nan=False)
     type: str
+
+    @model_validator(mode="after")
+    def _finite_params(self):
+        _reject_non_finite(self.model_extra or {})
+        return self
 
     @property
     def params(self) -> dict[str, Any]:
@@ -73,8 +115,13 @@ class EnvironmentSpec(_Strict):
 class SensorItem(BaseModel):
     """One sensor: ``{kind: position|attitude|dvl|gyro, <noise parameters>}`` (``sensors.Sensor``)."""
 
-    model_config = ConfigDict(extra="allow")
+    model_config = ConfigDict(extra="allow", allow_inf_nan=False)
     kind: str
+
+    @model_validator(mode="after")
+    def _finite_params(self):
+        _reject_non_finite(self.model_extra or {})
+        return self
 
     @property
     def params(self) -> dict[str, Any]:
@@ -100,7 +147,7 @@ class InitialSpec(_Strict):
     @classmethod
     def _finite(cls, v):
         if v is not None and not all(math.isfinite(x) for x in v):
-            raise ValueError("must be finite")
+            raise ValueError(f"must be finite, got {v}")
         return v
 
     @model_validator(mode="after")
@@ -132,10 +179,22 @@ class TimingSpec(_Strict):
         if self.dt_control > self.duration:
             raise ValueError(f"dt_control ({self.dt_control}) is longer than duration ({self.duration})")
         ratio = self.duration / self.dt_control
+        if not ratio <= MAX_CONTROL_STEPS:
+            raise ValueError(
+                f"duration: duration / dt_control = {self.duration:g} / {self.dt_control:g} = {ratio:.3g} control steps, "
+                f"above the limit of {MAX_CONTROL_STEPS:.0e}"
+            )
         if abs(ratio - round(ratio)) > 1e-6 * max(1.0, ratio):
             raise ValueError(f"duration ({self.duration}) is not an integer multiple of dt_control ({self.dt_control})")
+        if self.substeps is not None and self.substeps > MAX_SUBSTEPS:
+            raise ValueError(f"substeps: {self.substeps} plant steps per control step, above the limit of {MAX_SUBSTEPS}")
         if self.dt_plant is not None:
             k = self.dt_control / self.dt_plant
+            if not k <= MAX_SUBSTEPS:
+                raise ValueError(
+                    f"dt_plant: dt_control / dt_plant = {self.dt_control:g} / {self.dt_plant:g} = {k:.3g} plant steps per "
+                    f"control step, above the limit of {MAX_SUBSTEPS}"
+                )
             if abs(k - round(k)) > 1e-9 * max(1.0, k) or round(k) < 1:
                 raise ValueError(f"dt_control ({self.dt_control}) is not an integer multiple of dt_plant ({self.dt_plant})")
             if self.substeps is not None and self.substeps != round(k):
@@ -205,6 +264,15 @@ class ScenarioModel(_Strict):
 
     @model_validator(mode="after")
     def _times_within_run(self):
+        lim, ini = self.limits, self.initial  # the bounds the simulation checks (simulation.DivergenceLimits)
+        checks = [("eta", range(3), lim.max_position, "m, outside the ±limits.max_position box")]
+        for key in ("nu", "eta_dot"):
+            checks += [(key, range(3), lim.max_speed, "m/s, beyond limits.max_speed"), (key, range(3, 6), lim.max_rate, "rad/s, beyond limits.max_rate")]
+        for key, idx, bound, what in checks:
+            v = getattr(ini, key)
+            for i in idx if v is not None else ():
+                if abs(v[i]) > bound:
+                    raise ValueError(f"initial.{key}[{i}]: {v[i]:g} {what} ({bound:g}); the run would start diverged")
         if self.metrics.t_start >= self.timing.duration:
             raise ValueError(
                 f"metrics.t_start: must be before the end of the run (timing.duration = {self.timing.duration}), got {self.metrics.t_start}"

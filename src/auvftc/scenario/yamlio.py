@@ -1,4 +1,12 @@
-"""YAML reading that remembers where every key is, so errors can name the file line."""
+"""YAML reading that remembers where every key is, so errors can name the file line.
+
+Scenario, campaign and vehicle files are read with PyYAML's safe loader (no code is
+ever executed) after a pass over the parser's event stream that bounds what a file
+may cost before anything is built: its size (`MAX_BYTES`), its nesting depth
+(`MAX_DEPTH`) and the number of nodes once every alias is expanded (`MAX_NODES`, which
+stops "billion laughs" alias bombs and huge inline lists). Duplicate keys in a mapping
+are rejected with both line numbers, and keys must be plain scalars.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +15,7 @@ from typing import Any
 
 import yaml
 
-__all__ = ["load_yaml_with_lines", "ScenarioError", "format_path", "line_of"]
+__all__ = ["load_yaml_with_lines", "ScenarioError", "format_path", "line_of", "MAX_BYTES", "MAX_DEPTH", "MAX_NODES"]
 
 Path_ = tuple[str | int, ...]
 
@@ -48,16 +56,83 @@ def parse_path(text: str) -> Path_:
 _SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
+MAX_BYTES = 1 << 20  # a scenario or campaign file is a few kB; 1 MiB is far beyond any real one
+MAX_DEPTH = 32  # nesting of mappings and lists (real files nest at most about 6 deep)
+MAX_NODES = 100_000  # scalars + collections after expanding every alias
+
+
+def _check_cost(text: str, file: str | None) -> None:
+    """Reject a document that is too large, too deep or expands to too many nodes.
+
+    Walks the parser's flat event stream (no recursion, nothing constructed): the
+    depth is the number of open collections; an alias counts the expanded node count
+    of its anchor, so the total is what constructing and walking the document costs.
+    """
+    n_bytes = len(text.encode("utf-8", "surrogatepass"))
+    if n_bytes > MAX_BYTES:
+        raise ScenarioError(f"file is {n_bytes} bytes, above the limit of {MAX_BYTES} bytes for a YAML input", file=file)
+    sizes: dict[str, int] = {}  # anchor -> expanded node count
+    # open collections: [anchor, node count so far, is a mapping, next scalar is a key, key path element]
+    stack: list[list] = []
+    total = 0
+
+    def where() -> Path_:  # the key path being read (its first levels: enough to find it)
+        return tuple(e[4] for e in stack if e[4] is not None)[:4]
+
+    for ev in yaml.parse(text, Loader=_SAFE_LOADER):
+        is_key = bool(stack) and stack[-1][2] and stack[-1][3]
+        if stack and not stack[-1][2]:  # an item of a list: its index
+            top = stack[-1]
+            top[4] = 0 if top[4] is None else top[4] + 1
+        if isinstance(ev, yaml.CollectionEndEvent):
+            anchor, n = stack.pop()[:2]
+        elif isinstance(ev, yaml.CollectionStartEvent):
+            if len(stack) >= MAX_DEPTH:
+                raise ScenarioError(f"nesting deeper than {MAX_DEPTH} levels", file=file, path=where(), line=ev.start_mark.line + 1)
+            stack.append([ev.anchor, 1, isinstance(ev, yaml.MappingStartEvent), True, None])
+            total += 1
+            continue
+        elif isinstance(ev, yaml.ScalarEvent):
+            anchor, n = ev.anchor, 1
+            total += 1
+            if is_key:
+                stack[-1][4] = ev.value
+        elif isinstance(ev, yaml.AliasEvent):
+            anchor, n = None, sizes.get(ev.anchor, 1)
+            total += n
+        else:
+            continue
+        if anchor is not None:
+            sizes[anchor] = n
+        if stack:
+            stack[-1][1] += n
+            if stack[-1][2]:
+                stack[-1][3] = not is_key
+        if total > MAX_NODES:
+            raise ScenarioError(
+                f"the document expands to more than {MAX_NODES} values (aliases counted as often as they are used)",
+                file=file, path=where(), line=ev.start_mark.line + 1,
+            )
+
+
+def _yaml_error(exc: yaml.YAMLError, file: str | None) -> ScenarioError:
+    mark = getattr(exc, "problem_mark", None)
+    line = mark.line + 1 if mark is not None else None
+    problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+    return ScenarioError(f"invalid YAML: {problem}", file=file, line=line)
+
+
 def load_yaml_with_lines(text: str, file: str | None = None) -> tuple[Any, dict[Path_, int]]:
-    """Parse YAML safely (no code execution) and map every key path to its 1-based line."""
+    """Parse YAML safely (no code execution) and map every key path to its 1-based line.
+
+    Raises `ScenarioError` for invalid YAML, a document over the size, depth or
+    expanded-size limits, a duplicate key (naming both lines) or a non-scalar key.
+    """
     try:
+        _check_cost(text, file)
         node = yaml.compose(text, Loader=_SAFE_LOADER)
-        data = yaml.load(text, Loader=_SAFE_LOADER)
     except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line = mark.line + 1 if mark is not None else None
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise ScenarioError(f"invalid YAML: {problem}", file=file, line=line) from None
+        raise _yaml_error(exc, file) from None
     lines: dict[Path_, int] = {}
 
     def walk(n, path: Path_):
@@ -65,20 +140,32 @@ def load_yaml_with_lines(text: str, file: str | None = None) -> tuple[Any, dict[
             return
         lines[path] = n.start_mark.line + 1
         if isinstance(n, yaml.MappingNode):
+            first: dict[Any, int] = {}
             for k, v in n.value:
+                line = k.start_mark.line + 1
+                if not isinstance(k, yaml.ScalarNode):
+                    raise ScenarioError("a key must be a plain name, not a list or mapping", file=file, path=path, line=line)
                 key = k.value
-                lines[path + (key,)] = k.start_mark.line + 1
-                walk_child(v, path + (key,))
+                if key == "<<":
+                    raise ScenarioError("merge keys (<<) are not supported; write the keys out", file=file, path=path, line=line)
+                if key in first:
+                    raise ScenarioError(
+                        f"duplicate key {key!r} (first at line {first[key]}, again at line {line})",
+                        file=file, path=path + (key,), line=line,
+                    )
+                first[key] = line
+                lines[path + (key,)] = line
+                walk(v, path + (key,))
+                lines[path + (key,)] = line  # keep the key's own line for the mapping entry
         elif isinstance(n, yaml.SequenceNode):
             for i, v in enumerate(n.value):
                 walk(v, path + (i,))
 
-    def walk_child(v, path):
-        line = lines[path]
-        walk(v, path)
-        lines[path] = line  # keep the key's own line for the mapping entry
-
     walk(node, ())
+    try:
+        data = yaml.load(text, Loader=_SAFE_LOADER)
+    except yaml.YAMLError as exc:
+        raise _yaml_error(exc, file) from None
     return data, lines
 
 

@@ -6,6 +6,10 @@ says what the number is: ``published`` (in a paper or data set named by `source`
 ``reconstructed`` (a documented reconstruction, `source` names the note) or
 ``placeholder`` (invented so the model can run). The tags are kept on the loaded
 `VehicleModel` as `provenance`, so reports can say which numbers are not published.
+
+A vehicle file is read like a scenario file (safe YAML, size and depth limits,
+duplicate keys rejected) and every error names the file, line and key; numbers must
+be finite, matrices rectangular, the mass positive.
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError, field_validator
 
 from ...actuators import ThrusterConfig, thruster_matrix
+from ...scenario.yamlio import ScenarioError, line_of, load_yaml_with_lines
 from ..model import DOF_SETS, VehicleModel, rigid_body_mass
 
 __all__ = ["load_vehicle", "list_vehicles", "vehicle_from_dict", "VehicleFile"]
@@ -28,11 +33,18 @@ Tag = Literal["published", "derived", "reconstructed", "placeholder"]
 
 
 class Number(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
     value: float | list[float] | list[list[float]]
     tag: Tag
     source: str
     note: str = ""
+
+    @field_validator("value")
+    @classmethod
+    def _rectangular(cls, v):
+        if isinstance(v, list) and v and isinstance(v[0], list) and len({len(row) for row in v}) > 1:
+            raise ValueError(f"rows of different lengths {[len(row) for row in v]}: a matrix must be rectangular")
+        return v
 
     def array(self) -> np.ndarray:
         return np.asarray(self.value, dtype=float)
@@ -91,7 +103,7 @@ class VehicleFile(BaseModel):
         return list(DOF_SETS[v]) if isinstance(v, str) else v
 
 
-def _square6(x: Number | None, what: str) -> np.ndarray:
+def _square6(x: Number | None, fail, path: tuple) -> np.ndarray:
     if x is None:
         return np.zeros((6, 6))
     a = x.array()
@@ -99,15 +111,15 @@ def _square6(x: Number | None, what: str) -> np.ndarray:
         return np.diag(a)
     if a.shape == (6, 6):
         return a
-    raise ValueError(f"{what}: expected 6 values (diagonal) or a 6×6 matrix, got shape {a.shape}")
+    raise fail(f"expected 6 values (diagonal) or a 6×6 matrix, got shape {a.shape}", path + ("value",))
 
 
-def _vec(x: Number | None, n: int, what: str) -> np.ndarray:
+def _vec(x: Number | None, n: int, fail, path: tuple) -> np.ndarray:
     if x is None:
         return np.zeros(n)
     a = x.array()
     if a.shape != (n,):
-        raise ValueError(f"{what}: expected {n} values, got shape {a.shape}")
+        raise fail(f"expected {n} values, got shape {a.shape}", path + ("value",))
     return a
 
 
@@ -123,44 +135,63 @@ def _provenance(obj: BaseModel, prefix: str = "") -> dict[str, dict]:
     return out
 
 
-def vehicle_from_dict(data: dict[str, Any], where: str = "vehicle") -> VehicleModel:
-    """Build a `VehicleModel` from the parsed contents of a vehicle file."""
+def vehicle_from_dict(data: dict[str, Any], where: str = "vehicle", lines: dict | None = None) -> VehicleModel:
+    """Build a `VehicleModel` from the parsed contents of a vehicle file.
+
+    Errors are `ScenarioError` (a ValueError) naming `where` (the file), the line (from
+    `lines`, the key lines of `scenario.yamlio.load_yaml_with_lines`) and the key.
+    """
+    lines = lines or {}
+
+    def fail(msg: str, path: tuple = ()) -> ScenarioError:
+        return ScenarioError(msg, file=where, path=tuple(path), line=line_of(lines, tuple(path)))
+
     try:
         f = VehicleFile.model_validate(data)
     except ValidationError as exc:
         err = exc.errors()[0]
-        loc = ".".join(str(p) for p in err["loc"])
-        raise ValueError(f"{where}: {loc}: {err['msg']}") from None
+        loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and ("[" in p or p.startswith("function-"))))
+        msg = {"extra_forbidden": "unknown key", "missing": "missing required key"}.get(err["type"], err["msg"]).removeprefix("Value error, ")
+        if err["type"] not in ("extra_forbidden", "missing") and "input" in err and not isinstance(err["input"], (dict, list)):
+            msg += f" (got {err['input']!r})"
+        raise fail(msg, loc) from None
     for path, prov in _provenance(f).items():
         if prov["source"] not in f.sources:
-            raise ValueError(f"{where}: {path}.source {prov['source']!r} is not one of the file's sources {sorted(f.sources)}")
+            raise fail(f"{prov['source']!r} is not one of the file's sources {sorted(f.sources)}", tuple(path.split(".")) + ("source",))
     rb = f.rigid_body
     m = rb.mass.value
-    r_g = _vec(rb.r_g, 3, f"{where}: rigid_body.r_g")
+    if not isinstance(m, float) or not m > 0:
+        raise fail(f"the mass must be one positive number (kg), got {m}", ("rigid_body", "mass", "value"))
+    r_g = _vec(rb.r_g, 3, fail, ("rigid_body", "r_g"))
     if f.mass_matrix is not None:
         if f.added_mass is not None:
-            raise ValueError(f"{where}: give either mass_matrix (total M) or added_mass, not both")
-        M_RB = _square6(f.mass_matrix, f"{where}: mass_matrix")
+            raise fail("give either mass_matrix (total M) or added_mass, not both", ("added_mass",))
+        M_RB = _square6(f.mass_matrix, fail, ("mass_matrix",))
         M_A = np.zeros((6, 6))
     else:
         if rb.inertia is None:
-            raise ValueError(f"{where}: rigid_body.inertia is required unless mass_matrix is given")
+            raise fail("rigid_body.inertia is required unless mass_matrix is given", ("rigid_body",))
         inertia = rb.inertia.array()
         if inertia.shape not in ((3,), (3, 3)):
-            raise ValueError(f"{where}: rigid_body.inertia: expected 3 values or a 3×3 matrix, got shape {inertia.shape}")
+            raise fail(f"expected 3 values or a 3×3 matrix, got shape {inertia.shape}", ("rigid_body", "inertia", "value"))
         M_RB = rigid_body_mass(m, inertia, r_g)
-        M_A = _square6(f.added_mass, f"{where}: added_mass")
-    D_L = _square6(f.damping.linear, f"{where}: damping.linear")
-    D_Q = _vec(f.damping.quadratic, 6, f"{where}: damping.quadratic")
+        M_A = _square6(f.added_mass, fail, ("added_mass",))
+    D_L = _square6(f.damping.linear, fail, ("damping", "linear"))
+    D_Q = _vec(f.damping.quadratic, 6, fail, ("damping", "quadratic"))
     th = f.thrusters
     if th.kind == "matrix":
         if th.matrix is None:
-            raise ValueError(f"{where}: thrusters.matrix is required for kind 'matrix'")
+            raise fail("thrusters.matrix is required for kind 'matrix'", ("thrusters", "kind"))
         B = th.matrix.array()
+        if B.ndim != 2 or B.shape[0] != 6:
+            raise fail(f"expected a 6×m matrix (one column per thruster), got shape {B.shape}", ("thrusters", "matrix", "value"))
     elif th.kind == "geometry":
         if th.positions is None or th.directions is None:
-            raise ValueError(f"{where}: thrusters.positions and thrusters.directions are required for kind 'geometry'")
-        B = thruster_matrix(th.positions.array(), th.directions.array())
+            raise fail("thrusters.positions and thrusters.directions are required for kind 'geometry'", ("thrusters", "kind"))
+        try:
+            B = thruster_matrix(th.positions.array(), th.directions.array())
+        except ValueError as exc:
+            raise fail(str(exc).splitlines()[0], ("thrusters", "positions")) from None
     else:
         B = np.eye(6)
     try:
@@ -168,23 +199,27 @@ def vehicle_from_dict(data: dict[str, Any], where: str = "vehicle") -> VehicleMo
             B, th.u_min.array(), th.u_max.array(), names=tuple(th.names or ()), generalized=th.kind == "generalized"
         )
     except ValueError as exc:
-        raise ValueError(f"{where}: {exc}") from None
-    return VehicleModel(
-        name=f.name,
-        key=f.key,
-        description=f.description,
-        dofs=tuple(f.dofs),
-        M_RB=M_RB,
-        M_A=M_A,
-        D_L=D_L,
-        D_Q=D_Q,
-        W=f.restoring.weight.value,
-        B=f.restoring.buoyancy.value,
-        r_g=r_g,
-        r_b=_vec(f.restoring.r_b, 3, f"{where}: restoring.r_b"),
-        thrusters=thrusters,
-        provenance={"sources": dict(f.sources), "items": _provenance(f)},
-    )
+        raise fail(str(exc).splitlines()[0], ("thrusters",)) from None
+    try:
+        return VehicleModel(
+            name=f.name,
+            key=f.key,
+            description=f.description,
+            dofs=tuple(f.dofs),
+            M_RB=M_RB,
+            M_A=M_A,
+            D_L=D_L,
+            D_Q=D_Q,
+            W=f.restoring.weight.value,
+            B=f.restoring.buoyancy.value,
+            r_g=r_g,
+            r_b=_vec(f.restoring.r_b, 3, fail, ("restoring", "r_b")),
+            thrusters=thrusters,
+            provenance={"sources": dict(f.sources), "items": _provenance(f)},
+        )
+    except ValueError as exc:
+        text = str(exc).splitlines()[0].removeprefix(f"{f.key}: ").removeprefix("vehicle: ")
+        raise fail(text) from None
 
 
 def _library_dir():
@@ -197,10 +232,21 @@ def list_vehicles() -> list[str]:
 
 
 def load_vehicle(name: str) -> VehicleModel:
-    """A bundled vehicle by key (e.g. ``"bluerov2_heavy"``) or a path to a vehicle YAML file."""
+    """A bundled vehicle by key (e.g. ``"bluerov2_heavy"``) or a path to a vehicle YAML file.
+
+    Raises `ScenarioError` (a ValueError) naming the file, line and key of what is wrong.
+    """
     path = Path(name)
-    if path.suffix in (".yaml", ".yml") and path.exists():
-        text, where = path.read_text(), str(path)
+    if path.suffix in (".yaml", ".yml") or "/" in str(name):
+        if not path.exists():
+            raise ScenarioError("no such vehicle file", file=str(path))
+        if not path.is_file():
+            raise ScenarioError("not a file (a vehicle file is one YAML file)", file=str(path))
+        try:
+            text = path.read_text()
+        except (OSError, UnicodeDecodeError) as exc:
+            raise ScenarioError(f"cannot read the vehicle file: {exc}", file=str(path)) from None
+        where = str(path)
     else:
         res = _library_dir() / f"{name}.yaml"
         if not res.is_file():
@@ -212,7 +258,7 @@ def load_vehicle(name: str) -> VehicleModel:
 @functools.lru_cache(maxsize=64)
 def _vehicle_from_text(text: str, where: str) -> VehicleModel:
     """Parsed once per file content: a VehicleModel is immutable (frozen, read-only arrays)."""
-    data = yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+    data, lines = load_yaml_with_lines(text, where)
     if not isinstance(data, dict):
-        raise ValueError(f"{where}: a vehicle file must be a mapping")
-    return vehicle_from_dict(data, where)
+        raise ScenarioError("a vehicle file must be a mapping of keys to values", file=where, line=1)
+    return vehicle_from_dict(data, where, lines)
