@@ -296,7 +296,7 @@ def load_campaign(path: str | Path, *, check_memory: bool = True, batch_size: in
     except ValidationError as exc:
         e = exc.errors()[0]
         msg = {"extra_forbidden": "unknown key", "missing": "missing required key"}.get(e["type"], e["msg"])
-        if e["type"] not in ("extra_forbidden", "missing") and "input" in e and not isinstance(e["input"], (dict, list)):
+        if e["type"] not in ("extra_forbidden", "missing") and "input" in e and not isinstance(e["input"], (dict, list)) and "got " not in msg:
             msg += f" (got {e['input']!r})"
         loc = tuple(p for p in e["loc"] if not (isinstance(p, str) and "[" in p))
         raise err(msg.removeprefix("Value error, "), loc) from None

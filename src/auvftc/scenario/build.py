@@ -125,11 +125,12 @@ def pydantic_error(exc: ValidationError, scenario, prefix: tuple = ()) -> Scenar
     msg = _MSG.get(err["type"], err["msg"])
     if msg.startswith("Value error, "):
         msg = msg[len("Value error, "):]
-    if err["type"] not in _MSG and "input" in err and not isinstance(err["input"], (dict, list)):
+    if err["type"] not in _MSG and "input" in err and not isinstance(err["input"], (dict, list)) and "got " not in msg:
         msg += f" (got {err['input']!r})"
     m = _PATH_PREFIX.match(msg)
-    if m:  # a model-level check that names its own key path
-        loc, msg = prefix + parse_path(m.group(1)), m.group(2)
+    if m:  # a model-level check that names its own key path: from the top, or within its section
+        sub = parse_path(m.group(1))
+        loc, msg = (prefix + sub if not loc or sub[0] == loc[0] else loc + sub), m.group(2)
     return scenario.error(msg, loc)
 
 

@@ -181,18 +181,18 @@ class TimingSpec(_Strict):
         ratio = self.duration / self.dt_control
         if not ratio <= MAX_CONTROL_STEPS:
             raise ValueError(
-                f"duration: duration / dt_control = {self.duration:g} / {self.dt_control:g} = {ratio:.3g} control steps, "
+                f"timing.duration: duration / dt_control = {self.duration:g} / {self.dt_control:g} = {ratio:.3g} control steps, "
                 f"above the limit of {MAX_CONTROL_STEPS:.0e}"
             )
         if abs(ratio - round(ratio)) > 1e-6 * max(1.0, ratio):
             raise ValueError(f"duration ({self.duration}) is not an integer multiple of dt_control ({self.dt_control})")
         if self.substeps is not None and self.substeps > MAX_SUBSTEPS:
-            raise ValueError(f"substeps: {self.substeps} plant steps per control step, above the limit of {MAX_SUBSTEPS}")
+            raise ValueError(f"timing.substeps: {self.substeps} plant steps per control step, above the limit of {MAX_SUBSTEPS}")
         if self.dt_plant is not None:
             k = self.dt_control / self.dt_plant
             if not k <= MAX_SUBSTEPS:
                 raise ValueError(
-                    f"dt_plant: dt_control / dt_plant = {self.dt_control:g} / {self.dt_plant:g} = {k:.3g} plant steps per "
+                    f"timing.dt_plant: dt_control / dt_plant = {self.dt_control:g} / {self.dt_plant:g} = {k:.3g} plant steps per "
                     f"control step, above the limit of {MAX_SUBSTEPS}"
                 )
             if abs(k - round(k)) > 1e-9 * max(1.0, k) or round(k) < 1:

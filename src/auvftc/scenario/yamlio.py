@@ -79,47 +79,57 @@ def _check_cost(text: str, file: str | None) -> None:
     def where() -> Path_:  # the key path being read (its first levels: enough to find it)
         return tuple(e[4] for e in stack if e[4] is not None)[:4]
 
-    for ev in yaml.parse(text, Loader=_SAFE_LOADER):
-        is_key = bool(stack) and stack[-1][2] and stack[-1][3]
-        if stack and not stack[-1][2]:  # an item of a list: its index
-            top = stack[-1]
-            top[4] = 0 if top[4] is None else top[4] + 1
-        if isinstance(ev, yaml.CollectionEndEvent):
-            anchor, n = stack.pop()[:2]
-        elif isinstance(ev, yaml.CollectionStartEvent):
-            if len(stack) >= MAX_DEPTH:
-                raise ScenarioError(f"nesting deeper than {MAX_DEPTH} levels", file=file, path=where(), line=ev.start_mark.line + 1)
-            stack.append([ev.anchor, 1, isinstance(ev, yaml.MappingStartEvent), True, None])
-            total += 1
-            continue
-        elif isinstance(ev, yaml.ScalarEvent):
-            anchor, n = ev.anchor, 1
-            total += 1
-            if is_key:
-                stack[-1][4] = ev.value
-        elif isinstance(ev, yaml.AliasEvent):
-            anchor, n = None, sizes.get(ev.anchor, 1)
-            total += n
-        else:
-            continue
-        if anchor is not None:
-            sizes[anchor] = n
-        if stack:
-            stack[-1][1] += n
-            if stack[-1][2]:
-                stack[-1][3] = not is_key
-        if total > MAX_NODES:
-            raise ScenarioError(
-                f"the document expands to more than {MAX_NODES} values (aliases counted as often as they are used)",
-                file=file, path=where(), line=ev.start_mark.line + 1,
-            )
+    try:
+        for ev in yaml.parse(text, Loader=_SAFE_LOADER):
+            if isinstance(ev, yaml.CollectionEndEvent):
+                anchor, n = stack.pop()[:2]
+            elif isinstance(ev, (yaml.CollectionStartEvent, yaml.ScalarEvent, yaml.AliasEvent)):
+                parent = stack[-1] if stack else None
+                if parent is not None and not parent[2]:  # an item of a list: its index
+                    parent[4] = 0 if parent[4] is None else parent[4] + 1
+                if isinstance(ev, yaml.CollectionStartEvent):
+                    if len(stack) >= MAX_DEPTH:
+                        raise ScenarioError(f"nesting deeper than {MAX_DEPTH} levels", file=file, path=where(), line=ev.start_mark.line + 1)
+                    stack.append([ev.anchor, 1, isinstance(ev, yaml.MappingStartEvent), True, None])
+                    total += 1
+                    continue
+                if isinstance(ev, yaml.ScalarEvent):
+                    anchor, n = ev.anchor, 1
+                    total += 1
+                    if parent is not None and parent[2] and parent[3]:
+                        parent[4] = ev.value
+                else:
+                    anchor, n = None, sizes.get(ev.anchor, 1)
+                    total += n
+            else:
+                continue
+            # a node is complete: count it into its parent; in a mapping, keys and values alternate
+            if anchor is not None:
+                sizes[anchor] = n
+            if stack:
+                top = stack[-1]
+                top[1] += n
+                if top[2]:
+                    top[3] = not top[3]
+            if total > MAX_NODES:
+                raise ScenarioError(
+                    f"the document expands to more than {MAX_NODES} values (aliases counted as often as they are used)",
+                    file=file, path=where(), line=ev.start_mark.line + 1,
+                )
+    except yaml.YAMLError as exc:
+        raise _yaml_error(exc, file, where()) from None
 
 
-def _yaml_error(exc: yaml.YAMLError, file: str | None) -> ScenarioError:
+def _yaml_error(exc: yaml.YAMLError, file: str | None, path: Path_ = (), lines: dict | None = None) -> ScenarioError:
+    """One line for a YAML error: the line, the key being read (`path`, or the deepest key of
+    that line in `lines`) and the problem."""
     mark = getattr(exc, "problem_mark", None)
     line = mark.line + 1 if mark is not None else None
     problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-    return ScenarioError(f"invalid YAML: {problem}", file=file, line=line)
+    if lines and line is not None:
+        at = [p for p, ln in lines.items() if ln == line]
+        path = max(at, key=len) if at else path
+    return ScenarioError(f"invalid YAML: {problem}", file=file, path=path, line=line)
 
 
 def load_yaml_with_lines(text: str, file: str | None = None) -> tuple[Any, dict[Path_, int]]:
@@ -128,8 +138,8 @@ def load_yaml_with_lines(text: str, file: str | None = None) -> tuple[Any, dict[
     Raises `ScenarioError` for invalid YAML, a document over the size, depth or
     expanded-size limits, a duplicate key (naming both lines) or a non-scalar key.
     """
+    _check_cost(text, file)
     try:
-        _check_cost(text, file)
         node = yaml.compose(text, Loader=_SAFE_LOADER)
     except yaml.YAMLError as exc:
         raise _yaml_error(exc, file) from None
@@ -164,8 +174,8 @@ def load_yaml_with_lines(text: str, file: str | None = None) -> tuple[Any, dict[
     walk(node, ())
     try:
         data = yaml.load(text, Loader=_SAFE_LOADER)
-    except yaml.YAMLError as exc:
-        raise _yaml_error(exc, file) from None
+    except yaml.YAMLError as exc:  # e.g. a tag the safe loader does not construct (!!python/...)
+        raise _yaml_error(exc, file, lines=lines) from None
     return data, lines
 
 

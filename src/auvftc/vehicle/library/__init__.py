@@ -15,6 +15,7 @@ be finite, matrices rectangular, the mass positive.
 from __future__ import annotations
 
 import functools
+import math
 from importlib import resources
 from pathlib import Path
 from typing import Any, Literal
@@ -39,11 +40,27 @@ class Number(BaseModel):
     source: str
     note: str = ""
 
-    @field_validator("value")
+    @field_validator("value", mode="before")
     @classmethod
-    def _rectangular(cls, v):
-        if isinstance(v, list) and v and isinstance(v[0], list) and len({len(row) for row in v}) > 1:
-            raise ValueError(f"rows of different lengths {[len(row) for row in v]}: a matrix must be rectangular")
+    def _numbers(cls, v):
+        """A finite number, a list of them, or a rectangular matrix (list of equal-length lists)."""
+        def number(x, where):
+            if isinstance(x, bool) or not isinstance(x, (int, float)):
+                raise ValueError(f"{where}must be a number, got {x!r}")
+            if not math.isfinite(x):
+                raise ValueError(f"{where}must be finite, got {x}")
+
+        if not isinstance(v, list):
+            number(v, "")
+        elif v and all(isinstance(row, list) for row in v):
+            if len({len(row) for row in v}) > 1:
+                raise ValueError(f"rows of different lengths {[len(row) for row in v]}: a matrix must be rectangular")
+            for i, row in enumerate(v):
+                for j, x in enumerate(row):
+                    number(x, f"entry [{i}][{j}] ")
+        else:
+            for i, x in enumerate(v):
+                number(x, f"entry [{i}] ")
         return v
 
     def array(self) -> np.ndarray:
@@ -152,7 +169,7 @@ def vehicle_from_dict(data: dict[str, Any], where: str = "vehicle", lines: dict 
         err = exc.errors()[0]
         loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and ("[" in p or p.startswith("function-"))))
         msg = {"extra_forbidden": "unknown key", "missing": "missing required key"}.get(err["type"], err["msg"]).removeprefix("Value error, ")
-        if err["type"] not in ("extra_forbidden", "missing") and "input" in err and not isinstance(err["input"], (dict, list)):
+        if err["type"] not in ("extra_forbidden", "missing") and "input" in err and not isinstance(err["input"], (dict, list)) and "got " not in msg:
             msg += f" (got {err['input']!r})"
         raise fail(msg, loc) from None
     for path, prov in _provenance(f).items():

@@ -1,0 +1,12 @@
+# a base scenario with a NaN gain
+# expect: base
+name: corpus_campaign
+base: s_gain_nan.yaml
+methods:
+  soft: {}
+  stiff: {controller: {kp: 120.0}}
+parameters:
+  actuators.faults[0].magnitude: uniform(0.1, 0.5)
+runs: 4
+seed: 1
+batch_size: 2

@@ -1,0 +1,13 @@
+# a method label given twice
+# expect: methods.soft
+name: corpus_campaign
+base: support/base.yaml
+methods:
+  soft: {}
+  soft: {}
+  stiff: {controller: {kp: 120.0}}
+parameters:
+  actuators.faults[0].magnitude: uniform(0.1, 0.5)
+runs: 4
+seed: 1
+batch_size: 2

@@ -1,0 +1,12 @@
+# integers with a non-integer bound
+# expect: parameters.actuators.faults[0].magnitude
+name: corpus_campaign
+base: support/base.yaml
+methods:
+  soft: {}
+  stiff: {controller: {kp: 120.0}}
+parameters:
+  actuators.faults[0].magnitude: integers(1.5, 3)
+runs: 4
+seed: 1
+batch_size: 2

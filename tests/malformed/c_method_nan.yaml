@@ -1,0 +1,12 @@
+# a method override with a NaN gain
+# expect: methods.stiff
+name: corpus_campaign
+base: support/base.yaml
+methods:
+  soft: {}
+  stiff: {controller: {kp: .nan}}
+parameters:
+  actuators.faults[0].magnitude: uniform(0.1, 0.5)
+runs: 4
+seed: 1
+batch_size: 2

@@ -1,0 +1,12 @@
+# a YAML merge key
+# expect: controller
+name: corpus_base
+defaults: &d {kp: 1.0}
+vehicle: support/vehicle_ok.yaml
+initial: {eta: [0.2, 0.0, 0.0, 0.0, 0.0, 0.0]}
+timing: {duration: 1.0, dt_control: 0.1}
+reference: {type: set_point, eta: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}
+controller: {<<: *d, type: pd, kd: 120.0}
+actuators:
+  faults:
+    - {type: loss_of_effectiveness, thrusters: [0], magnitude: 0.2, onset: 0.5}
