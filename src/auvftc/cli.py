@@ -338,10 +338,10 @@ def campaign_run(
     """Run a campaign; every finished batch is stored at once, so Ctrl-C loses at most the running batches."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
-    from .campaign.runner import ClusterLost, run_campaign
+    from .campaign.runner import ClusterLost, check_folder, run_campaign
     from .campaign.spec import load_campaign
     from .scenario import ScenarioError
-    from .storage import check_out_folder, safe_name
+    from .storage import safe_name
 
     if resume and force_new:
         _fail("--resume and --force-new: choose one")
@@ -349,7 +349,7 @@ def campaign_run(
     try:
         camp = load_campaign(spec, batch_size=batch_size)
         out = out or Path("results") / safe_name(camp.spec.name)
-        check_out_folder(out)
+        check_folder(camp, out, resume=resume, force_new=force_new, batch_size=batch_size)
     except (ScenarioError, ValueError, OSError) as exc:
         _fail(str(exc))
     if scheduler:

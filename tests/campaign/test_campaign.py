@@ -121,23 +121,48 @@ def test_dask_localcluster_gives_the_same_rows(tmp_path):
     pd.testing.assert_frame_equal(_content(tmp_path / "dask"), _content(tmp_path / "local"))
 
 
+def _journal_lines(out) -> int:
+    """Batches recorded as stored in the folder's manifest journal (complete lines only)."""
+    try:
+        return (out / "batches.jsonl").read_text().count("\n")
+    except FileNotFoundError:
+        return 0
+
+
+def wait_until_batches_stored(proc, out, k=1, bound=300):
+    """Block until the campaign in `proc` has recorded ≥ k stored batches (an event, not a delay);
+    the bound only stops a broken run from hanging the suite."""
+    deadline = time.monotonic() + bound
+    while _journal_lines(out) < k:
+        assert proc.poll() is None, f"the campaign ended (exit {proc.returncode}) before storing {k} batches"
+        assert time.monotonic() < deadline, "no batch was stored"
+        time.sleep(0.02)
+
+
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL])
 def test_killed_campaign_resumes_to_identical_rows(tmp_path, sig):
     spec = _files(tmp_path, runs=12, bs=1)
     out = tmp_path / "killed"
     cmd = [sys.executable, "-m", "auvftc.cli", "campaign", "run", str(spec), "--out", str(out), "--workers", "1"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    deadline = time.time() + 120
-    while time.time() < deadline and len(list(out.glob("batches/batch-*.parquet"))) < 2:
-        time.sleep(0.05)
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
+    wait_until_batches_stored(proc, out, k=1)
+    # freeze the whole campaign at once, so that what is stored is known before the signal
+    os.killpg(proc.pid, signal.SIGSTOP)
+    n_frozen = _journal_lines(out)
+    assert 1 <= n_frozen < 12, n_frozen
     os.killpg(proc.pid, sig)
-    proc.wait(timeout=60)
+    os.killpg(proc.pid, signal.SIGCONT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == (130 if sig == signal.SIGINT else -signal.SIGKILL)
+    if sig == signal.SIGINT:
+        assert "interrupted: finished batches are in" in err.decode() and "Traceback" not in err.decode()
     n_before = len(list(out.glob("batches/batch-*.parquet")))
-    assert 2 <= n_before < 12, n_before
+    assert n_frozen <= n_before < 12
     with pytest.raises(ValueError, match="--resume"):
         run_campaign(spec, out)
     info = run_campaign(spec, out, resume=True, workers=2)
-    assert info["skipped"] == n_before
+    # a batch stored without its journal line (signal in between) is recomputed, not trusted
+    assert info["skipped"] >= n_frozen and info["skipped"] + info["run_now"] // 2 == 12
     ref = tmp_path / "ref"
     run_campaign(spec, ref, workers=2)
     a, b = _content(out), _content(ref)

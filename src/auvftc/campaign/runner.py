@@ -207,6 +207,35 @@ def _check_rows(camp: Campaign, fp: str, got_fp: str, b: int, idx, df: pd.DataFr
         raise RuntimeError(f"batch {b}: {len(df)} rows for runs {sorted(set(df['run']))[:5]}..., expected {want} rows for runs {idx}")
 
 
+def check_folder(camp: Campaign, out: Path, *, resume: bool = False, force_new: bool = False, batch_size: int | None = None):
+    """Check, without changing anything, that `out` can take `camp`: (batch plan, determinants, folder already started).
+
+    Raises `storage.OutputError` for an unusable folder and `CampaignFolderError` for a
+    folder that holds a campaign when neither `resume` nor `force_new` is given, or
+    (with `resume`) a different campaign or an unreadable manifest.
+    """
+    out = Path(out)
+    check_out_folder(out)
+    bs = batch_size or camp.spec.batch_size
+    if bs < 1:
+        raise CampaignFolderError(f"--batch-size: must be at least 1, got {bs}")
+    plan = batch_plan(camp.n_runs, bs)
+    det = determinants(camp, bs)
+    started = (out / MANIFEST).exists() or any(out.glob("batches/batch-*.parquet"))
+    if started and not force_new:
+        if not resume:
+            n = len(list(out.glob("batches/batch-*.parquet")))
+            raise CampaignFolderError(
+                f"--out {out}: already holds a campaign ({n} stored batches); pass --resume to continue it, "
+                "--force-new to start over in this folder, or choose another folder"
+            )
+        try:
+            Manifest.open(out).check_same(det)
+        except ManifestError as exc:
+            raise CampaignFolderError(str(exc)) from None
+    return plan, det, started
+
+
 def run_campaign(
     campaign_path: str | Path,
     out: str | Path,
@@ -234,30 +263,14 @@ def run_campaign(
     camp = campaign_path if isinstance(campaign_path, Campaign) else load_campaign(campaign_path)
     out = Path(out)
     note = on_note or (lambda text: None)
-    check_out_folder(out)
-    bs = batch_size or camp.spec.batch_size
-    if bs < 1:
-        raise CampaignFolderError(f"--batch-size: must be at least 1, got {bs}")
-    plan = batch_plan(camp.n_runs, bs)
-    det = determinants(camp, bs)
-    fp = fingerprint(det)
-    started = (out / MANIFEST).exists() or any(out.glob("batches/batch-*.parquet"))
+    plan, det, started = check_folder(camp, out, resume=resume, force_new=force_new, batch_size=batch_size)
+    bs, fp = det["spec"]["batch_size"], fingerprint(det)
     if started and force_new:
         _remove_outputs(out)
         started = False
-    if started and not resume:
-        n = len(list(out.glob("batches/batch-*.parquet")))
-        raise CampaignFolderError(
-            f"--out {out}: already holds a campaign ({n} stored batches); pass --resume to continue it, "
-            "--force-new to start over in this folder, or choose another folder"
-        )
     out.mkdir(parents=True, exist_ok=True)
     if started:
-        try:
-            man = Manifest.open(out)
-            man.check_same(det)
-        except ManifestError as exc:
-            raise CampaignFolderError(str(exc)) from None
+        man = Manifest.open(out)
     else:
         man = Manifest.create(out, det, name=camp.spec.name, n_runs=camp.n_runs, methods=list(camp.spec.methods))
         atomic_write(out / "campaign.yaml", camp.text.rstrip("\n") + f"\n# written by auvftc campaign run; fingerprint {fp}, batch size {bs}\n")
