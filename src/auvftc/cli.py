@@ -41,25 +41,36 @@ class Terminated(KeyboardInterrupt):
     """SIGTERM, raised in the main thread like Ctrl-C's KeyboardInterrupt."""
 
 
+# set by SIGINT / SIGTERM while a command runs: long loops poll it, in case the exception raised by the
+# handler is swallowed (Python drops exceptions raised while a finaliser or callback is running)
+STOP = threading.Event()
+
+
 @contextlib.contextmanager
 def _stop_on_signals(message: str):
     """SIGINT and SIGTERM stop the command with `message` on stderr and exit status 130 / 143."""
-    previous = None
+    received: list[int] = []
+    previous = {}
     if threading.current_thread() is threading.main_thread():
-        def on_term(signum, frame):
-            raise Terminated()
+        def on_signal(signum, frame):
+            received.append(signum)
+            STOP.set()
+            raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
 
-        previous = signal.signal(signal.SIGTERM, on_term)
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            previous[sig] = signal.signal(sig, on_signal)
+    STOP.clear()
     try:
         yield
     except KeyboardInterrupt as exc:
         from rich.markup import escape
 
         err_console.print(f"interrupted: {escape(message)}", highlight=False, soft_wrap=True)
-        raise typer.Exit(143 if isinstance(exc, Terminated) else 130) from None
+        term = isinstance(exc, Terminated) or (received and received[0] == signal.SIGTERM)
+        raise typer.Exit(143 if term else 130) from None
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 def _set_memory_limit(gb: Optional[float]) -> None:
@@ -376,7 +387,8 @@ def campaign_run(
 
             try:
                 info = run_campaign(camp, out, resume=resume, force_new=force_new, scheduler=scheduler, workers=workers,
-                                    batch_size=batch_size, wait_workers=wait_workers, on_batch=on_batch, on_note=on_note)
+                                    batch_size=batch_size, wait_workers=wait_workers, on_batch=on_batch, on_note=on_note,
+                                    stop=STOP)
             except ClusterLost as exc:
                 prog.stop()
                 _fail(f"{exc}; finished batches are in {out}; continue with --resume", code=3)

@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import hashlib
 import os
-import shutil
 import signal
 import threading
 import time
@@ -248,6 +247,7 @@ def run_campaign(
     wait_workers: float = 60.0,
     on_batch: Callable[[int, int, float], None] | None = None,
     on_note: Callable[[str], None] | None = None,
+    stop: threading.Event | None = None,
 ) -> dict:
     """Run (or resume) a campaign; returns counts.
 
@@ -258,7 +258,8 @@ def run_campaign(
     runs already on disk) and after every stored batch; `runs_done` counts run × method
     rows including those already on disk. ``on_note(text)`` receives one-line notices
     (damaged batches, waiting for Dask workers). With a scheduler, `wait_workers` bounds
-    both the connection and any stretch of time without a worker.
+    both the connection and any stretch of time without a worker. Setting `stop` (e.g. from
+    a signal handler) raises KeyboardInterrupt within a second: the stored batches stay.
     """
     camp = campaign_path if isinstance(campaign_path, Campaign) else load_campaign(campaign_path)
     out = Path(out)
@@ -297,16 +298,17 @@ def run_campaign(
         if on_batch:
             on_batch(b, already + n_done, time.perf_counter() - t0)
 
+    stop = stop or threading.Event()
     if scheduler and todo:
-        _run_dask(camp, fp, out, todo, scheduler, memory_env, wait_workers, store, note)
+        _run_dask(camp, fp, out, todo, scheduler, memory_env, wait_workers, store, note, stop)
     elif todo:
-        _run_local(camp, fp, todo, workers, memory_env, store)
+        _run_local(camp, fp, todo, workers, memory_env, store, stop)
     return {"batches": len(plan), "skipped": len(done), "recomputed": [b for b, _ in damaged], "runs": camp.n_runs * n_methods,
             "run_now": n_done, "fingerprint": fp, "wall_time_s": time.perf_counter() - t0}
 
 
-def _run_local(camp, fp, todo, workers, memory_env, store) -> None:
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+def _run_local(camp, fp, todo, workers, memory_env, store, stop) -> None:
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
     import psutil
 
@@ -315,8 +317,13 @@ def _run_local(camp, fp, todo, workers, memory_env, store) -> None:
                              initializer=_worker_init, initargs=(me.pid, me.create_time()))
     try:
         futs = {ex.submit(_batch_task, camp, fp, b, idx, camp.spec.timeseries, memory_env): b for b, idx in todo}
-        for fut in as_completed(futs):
-            store(futs[fut], fut.result())
+        pending = set(futs)
+        while pending:
+            done, pending = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
+            for fut in done:
+                store(futs[fut], fut.result())
+            if stop.is_set():
+                raise KeyboardInterrupt()
     except BaseException:
         procs = list(getattr(ex, "_processes", {}).values())  # stop the running batches too, not only the queued ones
         ex.shutdown(wait=False, cancel_futures=True)
@@ -328,7 +335,7 @@ def _run_local(camp, fp, todo, workers, memory_env, store) -> None:
     ex.shutdown()
 
 
-def _run_dask(camp, fp, out, todo, scheduler, memory_env, wait_workers, store, note) -> None:
+def _run_dask(camp, fp, out, todo, scheduler, memory_env, wait_workers, store, note, stop) -> None:
     import asyncio
     import concurrent.futures
 
@@ -355,6 +362,8 @@ def _run_dask(camp, fp, out, todo, scheduler, memory_env, wait_workers, store, n
                     done = set()
                 for fut in done:
                     store(futs[fut], fut.result())
+                if stop.is_set():
+                    raise KeyboardInterrupt()
                 if done:
                     idle_since = None
                     continue
