@@ -28,11 +28,11 @@ class OutputError(ValueError):
 
 def safe_name(name: str, fallback: str = "unnamed") -> str:
     """`name` as one file-name component: runs of characters other than letters, digits and
-    ``. _ + -`` become ``_``; no leading dot or dash (no hidden files, no ``..``), no trailing dot or
-    underscore; at most 120 characters."""
-    s = _UNSAFE.sub("_", str(name)).lstrip(".-")
-    s = s[:120].rstrip("._")
-    return s or fallback
+    ``. _ + -``, and runs of dots, become one ``_``; no dot, dash or underscore at either end (no hidden
+    files, no ``..``, no option-like names); at most 120 characters."""
+    s = _UNSAFE.sub("_", str(name))
+    s = re.sub(r"_{2,}", "_", re.sub(r"\.{2,}", "_", s)).strip("._-")
+    return s[:120].rstrip("._-") or fallback
 
 
 def inside(folder: Path, name: str) -> Path:
