@@ -363,10 +363,13 @@ def campaign_run(
         check_folder(camp, out, resume=resume, force_new=force_new, batch_size=batch_size)
     except (ScenarioError, ValueError, OSError) as exc:
         _fail(str(exc))
-    if scheduler:
+    if scheduler:  # a lost scheduler is one line (exit 3), not pages of logged tracebacks
         import logging
 
-        logging.getLogger("distributed").setLevel(logging.CRITICAL)  # a lost scheduler is one line (exit 3), not pages of logs
+        import distributed  # noqa: F401 - configures its loggers, which are then silenced
+
+        for name in [n for n in logging.root.manager.loggerDict if n == "distributed" or n.startswith("distributed.")]:
+            logging.getLogger(name).setLevel(logging.CRITICAL)
     total = camp.n_runs * len(camp.spec.methods)
     with _stop_on_signals(f"finished batches are in {out}; continue with --resume"):
         with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[rate]}"),

@@ -79,3 +79,49 @@ def test_workers_ignore_sigint_sent_to_the_whole_group(tmp_path):
     err = err.decode()
     assert proc.returncode == 130 and "Traceback" not in err and "KeyboardInterrupt" not in err, err
     assert not _all_gone(kids)
+
+
+def test_scheduler_lost_mid_run_is_exit_3_in_one_line_and_resumable(tmp_path):
+    import socket
+
+    pytest.importorskip("distributed")
+    from test_campaign import _content
+
+    from auvftc.campaign.runner import run_campaign
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    addr = f"tcp://127.0.0.1:{port}"
+    procs = []
+    try:
+        sched = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1", "--port", str(port),
+                                  "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        procs.append(sched)
+        procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", addr, "--nthreads", "1", "--nworkers", "1",
+                                       "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        spec = _files(tmp_path, runs=6, bs=1)
+        out = tmp_path / "out"
+        camp = subprocess.Popen([sys.executable, "-m", "auvftc.cli", "campaign", "run", str(spec), "--out", str(out), "--scheduler", addr,
+                                 "--wait-workers", "60"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        procs.append(camp)
+        wait_until_batches_stored(camp, out, k=1)
+        sched.kill()
+        _, err = camp.communicate(timeout=240)
+        err = err.decode()
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                p.kill()
+    assert camp.returncode == 3, err
+    errors = [ln for ln in err.splitlines() if ln.startswith("error:")]
+    assert len(errors) == 1 and "cluster lost" in errors[0] and "--resume" in errors[0], err
+    assert "Traceback" not in err
+    n = _journal_lines(out)
+    assert 1 <= n < 6
+    info = run_campaign(spec, out, resume=True, workers=2)  # resumable, here on local processes
+    assert info["skipped"] >= n
+    run_campaign(spec, tmp_path / "ref", workers=2)
+    import pandas as pd
+
+    pd.testing.assert_frame_equal(_content(out), _content(tmp_path / "ref"))
