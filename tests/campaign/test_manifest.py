@@ -1,7 +1,6 @@
 """Campaign folders describe exactly what produced them: fingerprinted manifest, verified batches, own Dask keys."""
 
 import json
-import os
 import threading
 from pathlib import Path
 
@@ -284,6 +283,9 @@ def test_two_same_named_campaigns_on_one_cluster_keep_their_own_rows(tmp_path):
         for t in threads:
             t.join(timeout=300)
     assert not errors, errors
+    import dask
+
+    assert dask.config.get("scheduler", None) is None  # the campaign's client did not become dask's default
     for spec, out in ((a, tmp_path / "a" / "out"), (b, tmp_path / "b" / "out")):
         want = run_batch(load_campaign(spec), range(4))[0].sort_values(["run", "method"], ignore_index=True)
         pd.testing.assert_frame_equal(_rows(out), want)

@@ -338,33 +338,39 @@ def _run_local(camp, fp, todo, workers, memory_env, store, stop) -> None:
 def _run_dask(camp, fp, out, todo, scheduler, memory_env, wait_workers, store, note, stop) -> None:
     import asyncio
     import concurrent.futures
+    import queue
 
-    from distributed import Client, wait
+    from distributed import Client
     from distributed.comm.core import CommClosedError
 
     lost = (OSError, CommClosedError, asyncio.TimeoutError, concurrent.futures.CancelledError, asyncio.CancelledError)
     try:
-        client = Client(scheduler, timeout=max(1.0, wait_workers))
+        # not the default client: dask's global configuration is left as it was (other dask work in this process)
+        client = Client(scheduler, timeout=max(1.0, wait_workers), set_as_default=False)
     except lost as exc:
         raise ClusterLost(f"cluster lost: cannot reach the Dask scheduler at {scheduler} ({type(exc).__name__}: {exc})") from None
     folder = hashlib.sha256(str(out.resolve()).encode()).hexdigest()[:10]
     prefix = f"{safe_name(camp.spec.name)}-{fp[:16]}-{folder}"
     try:
         with client:
+            finished: queue.Queue = queue.Queue()
             futs = {client.submit(_batch_task, camp, fp, b, idx, camp.spec.timeseries, memory_env,
                                   key=f"{prefix}-batch-{b}", retries=3, pure=False): b for b, idx in todo}
-            pending = set(futs)
+            for fut in futs:
+                fut.add_done_callback(finished.put)
+            left = len(futs)
             idle_since = None
-            while pending:
+            while left:
                 try:
-                    done, pending = wait(pending, timeout=1.0, return_when="FIRST_COMPLETED")
-                except TimeoutError:
-                    done = set()
-                for fut in done:
+                    fut = finished.get(timeout=1.0)
+                except queue.Empty:
+                    fut = None
+                if fut is not None:
+                    left -= 1
                     store(futs[fut], fut.result())
                 if stop.is_set():
                     raise KeyboardInterrupt()
-                if done:
+                if fut is not None:
                     idle_since = None
                     continue
                 if client.status not in ("running", "connecting"):
