@@ -151,3 +151,26 @@ def test_relative_paths_in_a_scenario_resolve_from_its_folder(tmp_path, monkeypa
     monkeypatch.chdir(tmp_path / "other")
     res = runner.invoke(app, ["run", "../proj/s.yaml", "-q"])
     assert res.exit_code == 0 and "status ok" in res.stdout, res.output
+
+
+def test_run_stops_on_sigint_and_sigterm_with_one_message(monkeypatch):
+    import os
+    import signal
+    import time
+
+    import pytest
+
+    import auvftc.cli as cli
+
+    for sig, code in ((signal.SIGINT, 130), (signal.SIGTERM, 143)):
+        def fake_run(*args, sig=sig):
+            os.kill(os.getpid(), sig)  # arrives while "simulating"
+            time.sleep(30)
+            pytest.fail("the signal did not stop the command")
+
+        monkeypatch.setattr(cli, "_run", fake_run)
+        before = signal.getsignal(signal.SIGTERM)
+        res = runner.invoke(app, ["run", "pd_bluerov2_helix", "-q"])
+        assert res.exit_code == code, res.output
+        assert res.stderr.strip() == "interrupted: nothing more was simulated or saved"
+        assert signal.getsignal(signal.SIGTERM) is before  # the handler is restored afterwards

@@ -248,10 +248,10 @@ def test_lazy_draws_equal_the_spawned_children_and_grid_order(tmp_path):
         assert vals["actuators.faults[0].magnitude"] == pytest.approx(value, rel=1e-15)
         assert seed == int(rng.integers(0, 2**31 - 1))
     big_spec = tmp_path / "big.yaml"
-    big_spec.write_text(spec.read_text().replace("runs: 5", "runs: 10000000"))
+    big_spec.write_text(spec.read_text().replace("runs: 5", "runs: 1000000"))
     big = load_campaign(big_spec)  # nothing is drawn per run at load time
     assert big.run_parameters(3) == small.run_parameters(3)
-    assert big.run_parameters(9_999_999)[0]["actuators.faults[0].magnitude"] > 0
+    assert big.run_parameters(999_999)[0]["actuators.faults[0].magnitude"] > 0
     import itertools
 
     grid_spec = tmp_path / "grid.yaml"

@@ -50,7 +50,7 @@ from ..scenario.yamlio import ScenarioError, format_path, line_of, load_yaml_wit
 
 __all__ = ["CampaignSpec", "Campaign", "load_campaign", "Distribution", "parse_distribution", "set_path", "MAX_RUNS"]
 
-MAX_RUNS = 10**7  # runs of one campaign (or grid points): beyond this the folder alone is unmanageable
+MAX_RUNS = 10**6  # runs of one campaign (or grid points): beyond this the folder alone is unmanageable
 
 _DIST_RE = re.compile(r"^\s*(uniform|loguniform|normal|integers|choice)\s*\((.*)\)\s*$", re.S)
 
@@ -301,6 +301,13 @@ def load_campaign(path: str | Path, *, check_memory: bool = True, batch_size: in
         loc = tuple(p for p in e["loc"] if not (isinstance(p, str) and "[" in p))
         raise err(msg.removeprefix("Value error, "), loc) from None
     sources = {str(path.resolve()): text}
+    from ..storage import safe_name
+
+    seen: dict[str, str] = {}
+    for label in spec.methods:  # method labels name time-series files
+        other = seen.setdefault(safe_name(label), label)
+        if other != label:
+            raise err(f"labels {other!r} and {label!r} give the same file name {safe_name(label)!r}; rename one", ("methods", label))
 
     def scenario(ref: str, loc: tuple, what: str):
         try:
