@@ -314,7 +314,7 @@ def load_campaign(path: str | Path, *, check_memory: bool = True, batch_size: in
             sc = load_scenario(_scenario_ref(ref, folder))
         except ScenarioError as exc:
             raise err(f"{what}: {exc}", loc) from None
-        sources[str(Path(sc.folder or ".", Path(sc.file).name))] = sc.text
+        sources[sc.file] = sc.text  # an absolute path (resolved against this file's folder), or a bundled name
         return sc
 
     base_sc = scenario(spec.base, ("base",), "base scenario")
