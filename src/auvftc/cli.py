@@ -1,7 +1,10 @@
 """The `auvftc` command line.
 
 Exit status: 0 success, 1 a run diverged, 2 bad input (malformed scenario, unknown
-name, unreadable file). Bad input is reported as one line on stderr, never a traceback.
+name, unreadable file, unusable output folder), 3 the Dask cluster was lost (or had
+no workers for too long), 130 interrupted by SIGINT (Ctrl-C), 143 by SIGTERM. Bad input
+is reported as one line on stderr, never a traceback, before anything is simulated or
+written.
 
 Tables go to stdout. ``--format`` chooses how: ``auto`` (the default) draws boxed tables
 on a terminal and plain fixed-width columns otherwise (redirected or piped output);
@@ -16,9 +19,12 @@ starts quickly.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
+import signal
 import sys
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -40,8 +46,56 @@ DEGREES_HELP = "angles (and angle metrics) in degrees instead of radians"
 
 
 def _fail(msg: str, code: int = 2):
-    err_console.print(f"[red]error:[/red] {msg}", highlight=False, soft_wrap=True)
+    from rich.markup import escape
+
+    err_console.print(f"[red]error:[/red] {escape(str(msg))}", highlight=False, soft_wrap=True)
     raise typer.Exit(code)
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread like Ctrl-C's KeyboardInterrupt."""
+
+
+# set by SIGINT / SIGTERM while a command runs: long loops poll it, in case the exception raised by the
+# handler is swallowed (Python drops exceptions raised while a finaliser or callback is running)
+STOP = threading.Event()
+
+
+@contextlib.contextmanager
+def _stop_on_signals(message: str):
+    """SIGINT and SIGTERM stop the command with `message` on stderr and exit status 130 / 143."""
+    received: list[int] = []
+    previous = {}
+    if threading.current_thread() is threading.main_thread():
+        def on_signal(signum, frame):
+            received.append(signum)
+            STOP.set()
+            raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            previous[sig] = signal.signal(sig, on_signal)
+    STOP.clear()
+    try:
+        yield
+    except KeyboardInterrupt as exc:
+        from rich.markup import escape
+
+        err_console.print(f"interrupted: {escape(message)}", highlight=False, soft_wrap=True)
+        term = isinstance(exc, Terminated) or (received and received[0] == signal.SIGTERM)
+        raise typer.Exit(143 if term else 130) from None
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+def _set_memory_limit(gb: Optional[float]) -> None:
+    if gb is None:
+        return
+    if not (np.isfinite(gb) and gb > 0):
+        _fail(f"--max-memory: must be a positive number of GB, got {gb}")
+    from .scenario.build import MEMORY_ENV
+
+    os.environ[MEMORY_ENV] = repr(float(gb))  # also read by local campaign workers
 
 
 def _fmt(x) -> str:
@@ -227,16 +281,26 @@ def run(
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
     fmt: str = typer.Option("auto", "--format", "-f", help=FORMAT_HELP),
     degrees: bool = typer.Option(False, "--degrees", help=DEGREES_HELP),
+    max_memory: Optional[float] = typer.Option(None, "--max-memory", help="largest log allocation allowed, GB (default 8)"),
 ):
     """Simulate scenarios and print their metrics (side by side when there are several)."""
+    with _stop_on_signals("nothing more was simulated or saved"):
+        _run(scenarios, out, fault_effect, quiet, max_memory, fmt, degrees)
+
+
+def _run(scenarios, out, fault_effect, quiet, max_memory, fmt, degrees):
     from rich.progress import Progress
 
     from .scenario import ScenarioError, load_scenario
     from .scenario.build import build
+    from .storage import OutputError, check_out_folder, inside, safe_name
 
     fmt = _check_format(fmt)
+    _set_memory_limit(max_memory)
     jobs = []
     try:
+        if out is not None:
+            check_out_folder(out)
         for name in scenarios:
             sc = load_scenario(name)
             jobs.append((sc, build(sc)))
@@ -261,7 +325,10 @@ def run(
         if str(res.status) != "ok":
             _info(f"{res.reason}; metrics cover the valid span only", fmt)
         if out is not None:
-            path = res.save(Path(out) / f"{sc.name.replace(' ', '_').replace('(', '').replace(')', '')}.nc")
+            try:
+                path = res.save(inside(Path(out), safe_name(sc.name) + ".nc"))
+            except (OutputError, OSError) as exc:
+                _fail(f"--out {out}: {exc}")
             _info(f"saved {path}", fmt)
         results.append((sc, res))
     if len(results) == 1:
@@ -284,7 +351,9 @@ def validate(scenarios: list[str] = typer.Argument(..., help="scenario files or 
             load_scenario(s)
             console.print(f"{s}: ok")
         except (ScenarioError, ValueError, OSError) as exc:
-            err_console.print(f"[red]error:[/red] {exc}", highlight=False, soft_wrap=True)
+            from rich.markup import escape
+
+            err_console.print(f"[red]error:[/red] {escape(str(exc))}", highlight=False, soft_wrap=True)
             bad += 1
     if bad:
         raise typer.Exit(2)
@@ -409,95 +478,77 @@ def _check_campaign_name(spec: str) -> None:
     _fail(f"unknown campaign {spec!r}; bundled campaigns: {', '.join(list_campaigns())} (or give a campaign YAML file)")
 
 
-def _campaign_with(camp, out: Path, runs: int | None, seed: int | None):
-    """The campaign with --runs/--seed applied, validated; its file is written to OUT/campaign.input.yaml.
-
-    The runner loads the campaign from a file in every worker, so the changed spec is a file
-    in the output folder (beside the runner's own copy of what ran). Nothing is written when
-    the changed spec does not validate.
-    """
-    import tempfile
-
-    import yaml
-
-    from .campaign.spec import load_campaign
-
-    if runs is not None and camp.spec.grid is not None:
-        raise ValueError(f"--runs: {camp.file} is a grid of {camp.n_runs} runs; --runs applies to randomised campaigns")
-    data = yaml.safe_load(camp.text)
-    changed = []
-    if runs is not None:
-        data["runs"] = runs
-        changed.append(f"--runs {runs}")
-    if seed is not None:
-        data["seed"] = seed
-        changed.append(f"--seed {seed}")
-    text = f"# {camp.file} with {' '.join(changed)} (auvftc campaign run)\n" + yaml.safe_dump(data, sort_keys=False, allow_unicode=True)
-    with tempfile.TemporaryDirectory() as tmp:
-        probe = Path(tmp) / "campaign.yaml"
-        probe.write_text(text)
-        try:
-            load_campaign(probe)
-        except ValueError as exc:
-            msg = str(exc).replace(str(probe), f"{camp.file} ({' '.join(changed)})")
-            raise ValueError(msg) from None
-    out.mkdir(parents=True, exist_ok=True)
-    path = out / "campaign.input.yaml"
-    path.write_text(text)
-    return load_campaign(path)
-
-
 @campaign_app.command("run")
 def campaign_run(
     spec: str = typer.Argument(..., help="campaign YAML file or bundled campaign name"),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="output folder (default results/<campaign name>)"),
-    resume: bool = typer.Option(False, "--resume", help="skip batches already on disk"),
+    resume: bool = typer.Option(False, "--resume", help="continue the campaign in --out: skip intact batches, recompute damaged ones"),
+    force_new: bool = typer.Option(False, "--force-new", help="delete the batches already in --out and start over"),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address, e.g. tcp://127.0.0.1:8786"),
-    workers: Optional[int] = typer.Option(None, "--workers", help="local worker processes (default: all cores)"),
-    batch_size: Optional[int] = typer.Option(None, "--batch-size", help="override the spec's batch size"),
+    workers: Optional[int] = typer.Option(None, "--workers", min=1, help="local worker processes (default: all cores)"),
+    batch_size: Optional[int] = typer.Option(None, "--batch-size", min=1, help="override the spec's batch size"),
     runs: Optional[int] = typer.Option(None, "--runs", "-n", help="override the spec's number of runs N (randomised campaigns)"),
     seed: Optional[int] = typer.Option(None, "--seed", help="override the spec's campaign seed"),
+    wait_workers: float = typer.Option(60.0, "--wait-workers", min=0.0, help="with --scheduler: seconds to wait for the scheduler and for a worker before giving up (exit 3)"),
+    max_memory: Optional[float] = typer.Option(None, "--max-memory", help="largest log allocation allowed per batch, GB (default 8)"),
 ):
     """Run a campaign; every finished batch is stored at once, so Ctrl-C loses at most the running batches."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
-    from .campaign.runner import run_campaign
+    from .campaign.runner import ClusterLost, check_folder, run_campaign
     from .campaign.spec import load_campaign
     from .scenario import ScenarioError
+    from .storage import safe_name
 
+    if resume and force_new:
+        _fail("--resume and --force-new: choose one")
     _check_campaign_name(spec)
+    _set_memory_limit(max_memory)
     try:
-        camp = load_campaign(spec)
-        out = out or Path("results") / camp.spec.name
-        if runs is not None or seed is not None:
-            camp = _campaign_with(camp, out, runs, seed)
+        camp = load_campaign(spec, batch_size=batch_size, runs=runs, seed=seed)
+        out = out or Path("results") / safe_name(camp.spec.name)
+        check_folder(camp, out, resume=resume, force_new=force_new, batch_size=batch_size)
     except (ScenarioError, ValueError, OSError) as exc:
         _fail(str(exc))
+    if scheduler:  # a lost scheduler is one line (exit 3), not pages of logged tracebacks
+        import logging
+
+        import distributed  # noqa: F401 - configures its loggers, which are then silenced
+
+        for name in [n for n in logging.root.manager.loggerDict if n == "distributed" or n.startswith("distributed.")]:
+            logging.getLogger(name).setLevel(logging.CRITICAL)
     total = camp.n_runs * len(camp.spec.methods)
-    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[rate]}"),
-                  TimeElapsedColumn(), TimeRemainingColumn(), console=err_console) as prog:
-        task = prog.add_task(camp.spec.name, total=total, rate="")
-        start = {"done": 0}
+    with _stop_on_signals(f"finished batches are in {out}; continue with --resume"):
+        with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[rate]}"),
+                      TimeElapsedColumn(), TimeRemainingColumn(), console=err_console) as prog:
+            task = prog.add_task(camp.spec.name, total=total, rate="")
+            start = {"done": 0}
 
-        def on_batch(b, done, elapsed):
-            if b < 0:
-                start["done"] = done
-            rate = (done - start["done"]) / elapsed if elapsed > 0 else 0.0
-            prog.update(task, completed=done, rate=f"{rate:.2f} runs/s")
+            def on_batch(b, done, elapsed):
+                if b < 0:
+                    start["done"] = done
+                rate = (done - start["done"]) / elapsed if elapsed > 0 else 0.0
+                prog.update(task, completed=done, rate=f"{rate:.2f} runs/s")
 
-        try:
-            info = run_campaign(camp.file, out, resume=resume, scheduler=scheduler, workers=workers,
-                                batch_size=batch_size, on_batch=on_batch)
-        except KeyboardInterrupt:
-            prog.stop()
-            err_console.print(f"interrupted: finished batches are in {out}; continue with --resume")
-            raise typer.Exit(130)
-        except (ScenarioError, ValueError, OSError) as exc:
-            prog.stop()
-            _fail(str(exc))
+            def on_note(text):
+                from rich.markup import escape
+
+                prog.console.print(escape(text), highlight=False, soft_wrap=True)
+
+            try:
+                info = run_campaign(camp, out, resume=resume, force_new=force_new, scheduler=scheduler, workers=workers,
+                                    batch_size=batch_size, wait_workers=wait_workers, on_batch=on_batch, on_note=on_note,
+                                    stop=STOP)
+            except ClusterLost as exc:
+                prog.stop()
+                _fail(f"{exc}; finished batches are in {out}; continue with --resume", code=3)
+            except (ScenarioError, ValueError, OSError) as exc:
+                prog.stop()
+                _fail(str(exc))
+    redo = f", {len(info['recomputed'])} damaged batches recomputed" if info["recomputed"] else ""
     console.print(
         f"{camp.spec.name}: {info['run_now']} runs in {info['wall_time_s']:.1f} s "
-        f"({info['run_now'] / max(info['wall_time_s'], 1e-9):.2f} runs/s); {info['skipped']} of {info['batches']} batches were already done; "
+        f"({info['run_now'] / max(info['wall_time_s'], 1e-9):.2f} runs/s); {info['skipped']} of {info['batches']} batches were already done{redo}; "
         f"results in {out}",
         highlight=False,
     )
