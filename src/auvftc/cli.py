@@ -91,7 +91,7 @@ def _stop_on_signals(message: str):
 def _set_memory_limit(gb: Optional[float]) -> None:
     if gb is None:
         return
-    if not (np.isfinite(gb) and gb > 0):
+    if not (math.isfinite(gb) and gb > 0):
         _fail(f"--max-memory: must be a positive number of GB, got {gb}")
     from .scenario.build import MEMORY_ENV
 

@@ -40,7 +40,6 @@ __all__ = [
     "Actuators",
     "Result",
     "run_loop",
-    "simulate",
 ]
 
 
