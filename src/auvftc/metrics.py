@@ -597,3 +597,150 @@ def _summary_kernel(t, e, u, first, last, tol):
             energy[r] = en
             chatter[r] = tv
     return per, settle_all, energy, chatter
+
+
+# ==========================================================================
+# fault-tolerance metrics: behaviour after each fault onset
+# ==========================================================================
+#
+# These metrics look at the windows that follow the onsets of the faults (or other
+# events) of a run. ``onsets`` has shape (..., k): k event times (s) per run, NaN for
+# "no event" (runs of one batch may have different numbers of events), broadcast
+# against the signal's batch dims. Equal onsets count once (concurrent faults), and
+# the window of an onset ends at the next distinct onset, so windows never overlap:
+#
+#   window of onset t_f:  W(t_f) = [t_f, min(t_f + T_w, t_next)]   (T_w = `window`, s)
+#
+# A window starts at the first sample with t >= t_f (no interpolation). A run without
+# any event gives NaN. ``valid`` has the meaning of the module docstring.
+
+__all__ += [
+    "post_fault_peak",
+    "post_fault_iae",
+    "post_fault_rms",
+    "recovery_time",
+    "saturation_fraction",
+]
+
+
+def _distinct_onsets(onsets, batch_shape: tuple[int, ...]) -> np.ndarray:
+    """Onsets (*batch, k) sorted, repeated values replaced by NaN (NaN last)."""
+    a = np.asarray(onsets, dtype=float)
+    if a.ndim == 0:
+        a = a[None]
+    a = np.sort(np.broadcast_to(a, (*batch_shape, a.shape[-1])), axis=-1)  # NaN sort last
+    if a.shape[-1] > 1:
+        dup = np.concatenate([np.zeros((*batch_shape, 1), bool), a[..., 1:] == a[..., :-1]], axis=-1)
+        a = np.where(dup, np.nan, a)
+        a = np.sort(a, axis=-1)
+    return a
+
+
+def _next_onsets(a: np.ndarray) -> np.ndarray:
+    """For each distinct onset the next one (inf after the last)."""
+    nxt = np.concatenate([a[..., 1:], np.full((*a.shape[:-1], 1), np.nan)], axis=-1)
+    return np.where(np.isnan(nxt), np.inf, nxt)
+
+
+def _onset_windows(t, batch_shape, onsets, window, valid):
+    """Masks (*batch, k, T) of the windows [t_f, min(t_f + window, t_next)], the onsets (*batch, k)."""
+    if window is not None and not (float(window) > 0):
+        raise ValueError(f"window: must be > 0 s, got {window!r}")
+    a = _distinct_onsets(onsets, batch_shape)
+    end = _next_onsets(a)
+    if window is not None:
+        end = np.minimum(end, a + float(window))
+    base = _select(t, batch_shape, None, valid)  # (*batch, T) valid prefix
+    with np.errstate(invalid="ignore"):
+        mask = (t >= a[..., None]) & (t <= end[..., None]) & base[..., None, :]
+    return mask, a
+
+
+def post_fault_peak(t, e, onsets, window, *, valid=None) -> np.ndarray:
+    """Post-fault peak deviation per channel, ``max_f max_{t ∈ W(t_f)} |e_i(t)|``; (..., n).
+
+    `e` in the channel's unit (m, rad); `onsets` (..., k) in s; `window` T_w in s. The
+    largest deviation over the windows after every fault onset. NaN if no onset has
+    a sample in its window (e.g. a fault-free run).
+    """
+    t = _check_t(t)
+    e = _check_signal(e, "e", t.size)
+    mask, _ = _onset_windows(t, e.shape[:-2], onsets, window, valid)
+    sel = np.any(mask, axis=-2)  # union of the windows (*batch, T)
+    peak = np.max(np.where(sel[..., None], np.abs(e), -np.inf), axis=-2)
+    return np.where(np.any(sel, axis=-1)[..., None], peak, np.nan)
+
+
+def post_fault_iae(t, e, onsets, window, *, valid=None) -> np.ndarray:
+    """Post-fault IAE per channel, ``Σ_f ∫_{W(t_f)} |e_i(t)| dt``; (..., n).
+
+    Units: the channel's unit × s (m·s, rad·s). Trapezoidal rule inside each window;
+    windows never overlap, so the sum is the integral over their union. NaN if no
+    window has two samples.
+    """
+    t = _check_t(t)
+    e = _check_signal(e, "e", t.size)
+    mask, _ = _onset_windows(t, e.shape[:-2], onsets, window, valid)
+    per, _ = _trapz(t, np.abs(e)[..., None, :, :], mask)  # (*batch, k, n), NaN for empty windows
+    return np.where(np.all(np.isnan(per), axis=-2), np.nan, np.nansum(per, axis=-2))
+
+
+def post_fault_rms(t, x, onsets, window, *, valid=None) -> np.ndarray:
+    """RMS per channel over the post-fault windows, ``sqrt(Σ_f ∫_W x_i² dt / Σ_f |W(t_f)|)``; (..., n).
+
+    Used for the fault (or lumped disturbance) estimation error x = d̂ − d after the
+    onsets, in the estimate's unit. NaN if no window has two samples.
+    """
+    t = _check_t(t)
+    x = _check_signal(x, "x", t.size)
+    mask, _ = _onset_windows(t, x.shape[:-2], onsets, window, valid)
+    per, dur = _trapz(t, (x * x)[..., None, :, :], mask)
+    total = np.nansum(per, axis=-2)
+    D = np.sum(dur, axis=-1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(D[..., None] > 0, np.sqrt(total / D[..., None]), np.nan)
+
+
+def recovery_time(t, e, onsets, band, *, valid=None) -> np.ndarray:
+    """Recovery time after the faults, ``max_f T_rec(t_f)``; returns (...,) in s.
+
+    ``T_rec(t_f) = t_r − t_f`` with t_r the first sample time in [t_f, t_next] after
+    which every channel stays in its band, ``|e_i| <= band_i`` for all i, up to the
+    next distinct onset t_next (or the end of the valid record). `band` is a scalar
+    or one value per channel, in the channel's unit (m, rad), > 0. Never back in the
+    band (the last sample judged is outside, or NaN): ``inf``. Never out of the band
+    after the onset: the first sample's delay after t_f (0 on the sample grid). No
+    onset with a sample: NaN. The result is a sample time, late by less than one step.
+    """
+    t = _check_t(t)
+    e = _check_signal(e, "e", t.size)
+    band = _check_tol(band)
+    mask, a = _onset_windows(t, e.shape[:-2], onsets, None, valid)
+    inside = np.all(np.abs(e) <= band, axis=-1)[..., None, :]  # (*batch, 1, T); NaN is outside
+    idx = np.arange(t.size)
+    last_out = np.max(np.where(mask & ~inside, idx, -1), axis=-1)  # (*batch, k)
+    first_sel = np.argmax(mask, axis=-1)
+    last_sel = t.size - 1 - np.argmax(mask[..., ::-1], axis=-1)
+    k = np.maximum(last_out + 1, first_sel)
+    tr = np.where(k > last_sel, np.inf, t[np.minimum(k, t.size - 1)] - np.nan_to_num(a))
+    tr = np.where(np.any(mask, axis=-1), tr, np.nan)
+    with np.errstate(invalid="ignore"):
+        return np.where(np.all(np.isnan(tr), axis=-1), np.nan, np.nanmax(np.where(np.isnan(tr), -np.inf, tr), axis=-1))
+
+
+def saturation_fraction(t, u, u_min, u_max, *, t_start=None, valid=None) -> np.ndarray:
+    """Fraction of time any actuator is saturated; returns (...,), dimensionless in [0, 1].
+
+    ``S = Σ_k h_k · 1[∃j: u_j(t_k) >= u_max_j or u_j(t_k) <= u_min_j] / Σ_k h_k`` over the
+    control periods [t_k, t_k+1] of the selected window (h_k = t_k+1 − t_k; the command
+    of sample k is held over its period). `u` is the *commanded* thruster force (..., T, m)
+    in N, `u_min`/`u_max` (m,) its limits in N. NaN if the window has no period.
+    """
+    t, u, m = _prepare(t, u, "u", t_start, valid)
+    lo, hi = np.asarray(u_min, dtype=float), np.asarray(u_max, dtype=float)
+    sat = np.any((u >= hi) | (u <= lo), axis=-1)  # (..., T)
+    seg, duration = _segments(t, m)
+    h = np.diff(t)
+    total = np.sum(np.where(seg & sat[..., :-1], h, 0.0), axis=-1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(duration > 0, total / duration, np.nan)

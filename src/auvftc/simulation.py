@@ -327,7 +327,8 @@ def run_loop(
     full_record = record == "all"
     # record="metrics": the tracking and effort metrics read η, η_d and u_applied; the estimation
     # metrics also read what `_estimation_truth` needs (ν, u_cmd, τ and the environment)
-    keep = set(_CORE_LOGS) if full_record else {"eta", "eta_ref", "u_applied"} | ({"nu", "u_cmd", "tau"} if observer is not None else set())
+    # (u_cmd also for the saturated fraction of the fault-tolerance metrics)
+    keep = set(_CORE_LOGS) if full_record else {"eta", "eta_ref", "u_applied", "u_cmd"} | ({"nu", "tau"} if observer is not None else set())
     logs = {
         name: np.full((T, B, width), np.nan)
         for name, width in (("eta", 6), ("nu", 6), ("eta_ref", 6), ("eta_dot_ref", 6), ("u_cmd", m), ("u_applied", m), ("tau", 6))

@@ -42,7 +42,7 @@ from typing import Any
 import numpy as np
 
 from ..simulation import Result, run_loop
-from .build import Built, build, compute_metrics
+from .build import Built, build, compute_metrics, event_onsets
 
 __all__ = ["NotBatchable", "stack", "build_batch", "BatchBuilt"]
 
@@ -185,7 +185,11 @@ class BatchBuilt:
         if first.observer is not None:
             res.attrs["observer"] = m.observer.type
             res.attrs["disturbance_kind"] = str(getattr(first.observer, "disturbance_kind", None))
-        res.metrics = compute_metrics(res, m.metrics)
+        onsets = [event_onsets(b, m.metrics.fault_events) for b in self.builts]
+        k = max((len(o) for o in onsets), default=0)
+        padded = np.array([o + [np.nan] * (k - len(o)) for o in onsets], dtype=float).reshape(self.size, k)
+        th = first.actuators.thrusters
+        res.metrics = compute_metrics(res, m.metrics, onsets=padded, u_limits=(th.u_min, th.u_max))
         res.attrs.update(scenario=m.name, controller=m.controller.type, feedback=first.feedback, batch=self.size)
         return res
 

@@ -20,7 +20,7 @@ from ..vehicle import DOF_NAMES, VehicleModel, load_vehicle
 from .registry import REGISTRIES
 from .yamlio import ScenarioError, parse_path
 
-__all__ = ["Built", "build", "pydantic_error"]
+__all__ = ["Built", "build", "pydantic_error", "compute_metrics", "event_onsets"]
 
 _MSG = {
     "extra_forbidden": "unknown key",
@@ -87,7 +87,8 @@ class Built:
         if self.observer is not None:
             res.attrs["observer"] = m.observer.type
             res.attrs["disturbance_kind"] = str(getattr(self.observer, "disturbance_kind", None))
-        res.metrics = compute_metrics(res, m.metrics)
+        res.metrics = compute_metrics(res, m.metrics, onsets=event_onsets(self, m.metrics.fault_events),
+                                      u_limits=(self.actuators.thrusters.u_min, self.actuators.thrusters.u_max))
         res.attrs.update(
             scenario=m.name,
             vehicle=self.plant.key,
@@ -99,8 +100,11 @@ class Built:
         return res
 
 
-def compute_metrics(res: Result, settings) -> dict[str, Any]:
-    """Tracking, effort and (observer runs) estimation metrics on the valid span.
+def compute_metrics(res: Result, settings, onsets=None, u_limits=None) -> dict[str, Any]:
+    """Tracking, effort, (observer runs) estimation and fault-tolerance metrics on the valid span.
+
+    The fault-tolerance metrics (`fault_tolerance_metrics`) are added when the event
+    `onsets` (s) or the thrusters' `u_limits` (N) are given.
 
     Tracking errors always use the true state, whatever the feedback mode. The
     estimation errors compare the logged estimates with the logged truth
@@ -129,7 +133,62 @@ def compute_metrics(res: Result, settings) -> dict[str, Any]:
             ed = res.estimates["disturbance"] - res.signals[kind]
             for name, v in zip(names, np.moveaxis(_metrics.rms(res.t, ed, **kw), -1, 0)):
                 out[f"est_dist_rms_{name}"] = v
+    if onsets is not None or u_limits is not None:
+        out.update(fault_tolerance_metrics(res, settings, onsets, u_limits, names))
     out["status"] = res.status
+    return out
+
+
+def event_onsets(built: "Built", kinds) -> list[float]:
+    """Onset times (s) of one scenario's events of the given kinds (``metrics.fault_events``)."""
+    out: list[float] = []
+    if "thruster_faults" in kinds:
+        out += [float(f.onset) for f in built.actuators.faults]
+    if "sensor_faults" in kinds and built.sensors is not None:
+        out += [float(f.onset) for f in built.sensors.faults]
+    if "disturbances" in kinds and built.environment is not None:
+        out += [float(d.onset) for d in built.environment.disturbances if getattr(d, "onset", None) is not None]
+    return out
+
+
+def fault_tolerance_metrics(res: Result, settings, onsets, u_limits, names) -> dict[str, Any]:
+    """Post-fault peak and IAE per DOF, recovery time, saturated fraction, post-fault
+    estimation error and detection scores (``metrics.py`` fault-tolerance section,
+    ``detection.py``); see ``MetricsSpec`` for the settings.
+
+    `onsets`: a list of onset times (one run) or an array (B, k) padded with NaN (a
+    batch); `u_limits`: the thrusters' (u_min, u_max) in N.
+    """
+    from ..detection import ResidualDetector, residual_from
+
+    out: dict[str, Any] = {}
+    if u_limits is not None and res.u_cmd is not None:
+        out["saturated_fraction"] = _metrics.saturation_fraction(res.t, res.u_cmd, *u_limits, valid=res.valid)
+    a = np.asarray(onsets if onsets is not None else [], dtype=float)
+    if a.size == 0:
+        a = np.full(res.batch_shape + (1,), np.nan)
+    has_events = bool(np.any(np.isfinite(a)))
+    e = res.tracking_error()
+    win = settings.fault_window
+    if has_events:
+        kw = {"valid": res.valid}
+        for key, fn in (("ft_peak", _metrics.post_fault_peak), ("ft_iae", _metrics.post_fault_iae)):
+            for name, v in zip(names, np.moveaxis(fn(res.t, e, a, win, **kw), -1, 0)):
+                out[f"{key}_{name}"] = v
+        band = np.asarray(settings.recovery_band, dtype=float)
+        if band.ndim and band.size != len(names):
+            raise ValueError(f"metrics.recovery_band: needs one value or {len(names)} (one per active DOF), got {band.size}")
+        out["ft_recovery"] = _metrics.recovery_time(res.t, e, a, band, **kw)
+        kind = res.attrs.get("disturbance_kind")
+        if "disturbance" in res.estimates and kind in res.signals:
+            ed = res.estimates["disturbance"] - res.signals[kind]
+            for name, v in zip(names, np.moveaxis(_metrics.post_fault_rms(res.t, ed, a, win, **kw), -1, 0)):
+                out[f"ft_est_rms_{name}"] = v
+    det = settings.detector
+    if det is not None and det.residual in res.estimates:
+        detector = ResidualDetector(det.threshold, det.k, tuple(det.calibration) if det.calibration else None, det.hold, det.t_start)
+        sc = detector.scores(res.t, residual_from(res.estimates[det.residual]), a, win, valid=res.valid)
+        out.update({f"fdi_{k}": v for k, v in sc.items()})
     return out
 
 

@@ -161,6 +161,12 @@ class MetricsSpec(_Strict):
     `estimation_early` seconds, and the time the velocity error enters and stays in
     ±estimation_tol (judged up to `estimation_t_end`, e.g. a fault onset; default the
     whole run).
+
+    Fault-tolerance metrics (``metrics.py``, fault-tolerance section), after the onsets
+    of the `fault_events` kinds: peak deviation and IAE over `fault_window` seconds
+    after each onset, recovery time back into ±`recovery_band` (m for positions, rad
+    for angles; one value or one per active DOF), and with a `detector` the detection
+    scores of ``detection.ResidualDetector``.
     """
 
     t_start: float = Field(default=0.0, ge=0)
@@ -169,6 +175,45 @@ class MetricsSpec(_Strict):
     estimation_tol: float = Field(default=0.05, gt=0)
     estimation_early: float = Field(default=5.0, gt=0)
     estimation_t_end: float | None = Field(default=None, gt=0)
+    fault_window: float = Field(default=10.0, gt=0)
+    recovery_band: float | list[float] = 0.05
+    fault_events: list[Literal["thruster_faults", "sensor_faults", "disturbances"]] = Field(
+        default_factory=lambda: ["thruster_faults", "sensor_faults"]
+    )
+    detector: "DetectorSpec | None" = None
+
+    @field_validator("recovery_band")
+    @classmethod
+    def _band_positive(cls, v):
+        values = v if isinstance(v, list) else [v]
+        if not values or any(not x > 0 for x in values):
+            raise ValueError(f"must be > 0 (one value, or one per active DOF), got {v}")
+        return v
+
+
+class DetectorSpec(_Strict):
+    """Residual-threshold fault detector (``detection.ResidualDetector``).
+
+    residual: the observer's ``output_error`` (‖y − ŷ‖) or its ``disturbance`` estimate
+    (‖d̂‖); either a fixed `threshold` (residual's unit) or an adaptive one, mean + k·std
+    of the residual over the fault-free `calibration` window [c0, c1] (s); `hold` (s)
+    debounce; alarms before `t_start` (s) ignored.
+    """
+
+    residual: Literal["output_error", "disturbance"] = "disturbance"
+    threshold: float | None = Field(default=None, gt=0)
+    k: float = Field(default=3.0, ge=0)
+    calibration: list[float] | None = Field(default=None, min_length=2, max_length=2)
+    hold: float = Field(default=0.0, ge=0)
+    t_start: float = Field(default=0.0, ge=0)
+
+    @model_validator(mode="after")
+    def _one_threshold(self):
+        if (self.threshold is None) == (self.calibration is None):
+            raise ValueError("metrics.detector.threshold: give a fixed threshold or a calibration window [c0, c1], not both or neither")
+        if self.calibration is not None and not self.calibration[0] < self.calibration[1]:
+            raise ValueError(f"metrics.detector.calibration: needs c0 < c1, got {self.calibration}")
+        return self
 
 
 class LimitsSpec(_Strict):
@@ -178,6 +223,25 @@ class LimitsSpec(_Strict):
     max_rate: float = Field(default=20.0, gt=0)
     max_position: float = Field(default=1.0e5, gt=0)
     max_pitch: float = Field(default=math.radians(85.0), gt=0, le=math.pi / 2)
+
+
+class TunedSpec(_Strict):
+    """Where tuned gains come from (written by ``auvftc tune``; informative, never read by a run).
+
+    `spec` and `fingerprint` (SHA-256 of the tuning spec's text) name the tuning study,
+    `trial` the trial whose gains these are, `objective` and `value` what it scored on
+    the tuning runs, `gains` the tuned values by scenario path, and `tuning_overrides`
+    the settings the tuning campaign applied on top of this file (e.g. a shorter run).
+    """
+
+    spec: str
+    fingerprint: str
+    method: str
+    trial: int = Field(ge=0)
+    objective: list[str]
+    value: list[float]
+    gains: dict[str, Any]
+    tuning_overrides: dict[str, Any] = Field(default_factory=dict)
 
 
 class ScenarioModel(_Strict):
@@ -197,6 +261,7 @@ class ScenarioModel(_Strict):
     seed: int = Field(default=0, ge=0)
     metrics: MetricsSpec = Field(default_factory=MetricsSpec)
     limits: LimitsSpec = Field(default_factory=LimitsSpec)
+    tuned: TunedSpec | None = None
 
     @field_validator("vehicle", mode="before")
     @classmethod
@@ -213,3 +278,4 @@ class ScenarioModel(_Strict):
 
 
 ReferenceSpec.model_rebuild()
+MetricsSpec.model_rebuild()
