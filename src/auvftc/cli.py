@@ -338,6 +338,64 @@ def campaign_summarize(result_dir: Path = typer.Argument(..., help="a campaign o
     console.print(f"figures: {', '.join(figs)}; tables: summary_distributions.csv, summary_paired.csv")
 
 
+@app.command()
+def tune(
+    spec: str = typer.Argument(..., help="tuning spec YAML file or bundled tuning spec name (t000_rnn … t004_faults)"),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="output folder (default results/tune/<spec name>)"),
+    resume: bool = typer.Option(False, "--resume", help="continue a stopped study without repeating its complete trials"),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address, e.g. tcp://127.0.0.1:8786"),
+    storage: Optional[str] = typer.Option(None, "--storage", help="any Optuna storage URL (default: a journal file in --out)"),
+    trials: Optional[int] = typer.Option(None, "--trials", help="trials per method (overrides the spec; equal for every method)"),
+    workers: Optional[int] = typer.Option(None, "--workers", help="local processes (default: one per method, at most the cores)"),
+):
+    """Tune the gains of every method of a spec with an equal budget (Optuna); write tuned scenarios, a held-out check and an HTML page."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from .campaign.tune import load_tuning
+    from .campaign.tune import tune as run_tune
+    from .scenario import ScenarioError
+
+    try:
+        tun = load_tuning(spec)
+    except (ScenarioError, ValueError, OSError) as exc:
+        _fail(str(exc))
+    out = out or Path("results") / "tune" / tun.spec.name
+    n = trials if trials is not None else tun.spec.trials
+    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TextColumn("best {task.fields[best]}"),
+                  TimeElapsedColumn(), console=err_console) as prog:
+        tasks = {m: prog.add_task(m, total=n, best="—") for m in tun.spec.methods}
+
+        def on_trial(method, index, values, best):
+            txt = ", ".join(_fmt(v) for v in best) if best else "—"
+            prog.update(tasks[method], completed=min(n, index + 1), best=txt)
+
+        try:
+            summary = run_tune(tun.file, out, resume=resume, scheduler=scheduler, storage=storage, trials=trials,
+                               workers=workers, on_trial=on_trial)
+        except KeyboardInterrupt:
+            prog.stop()
+            err_console.print(f"interrupted: complete trials are stored in {out}; continue with --resume")
+            raise typer.Exit(130)
+        except (ScenarioError, ValueError, OSError) as exc:
+            prog.stop()
+            _fail(str(exc))
+    table = Table("method", *[f"{o} start" for o in summary["objectives"]], *[f"{o} tuned" for o in summary["objectives"]],
+                  "best trial", title=f"{tun.spec.name}: tuning runs ({summary['runs_per_trial']} per trial)", title_justify="left")
+    for m, r in summary["methods"].items():
+        best = r["best_values"] or [float("nan")] * len(summary["objectives"])
+        table.add_row(m, *[_fmt(v) for v in r["start_values"]], *[_fmt(v) for v in best], str(r["best_trial"]))
+    console.print(table)
+    if "holdout" in summary:
+        ho = summary["holdout"]
+        table = Table("objective", "ranking, paper gains", "ranking, tuned gains", "same?",
+                      title=f"held-out runs ({ho['runs']}, seed {ho['seed']})", title_justify="left")
+        for k, v in ho["orderings"].items():
+            table.add_row(k, v["paper"], v["tuned"], "yes" if v["same"] else "no")
+        console.print(table)
+    console.print(f"{summary['trials_per_method']} trials in {summary['wall_time_tuning_s']:.1f} s; tuned scenarios in {out / 'tuned'}; "
+                  f"report: {summary['report']}", highlight=False)
+
+
 @list_app.command("scenarios")
 def list_scenarios_cmd():
     """Bundled scenarios."""
