@@ -7,6 +7,7 @@ view it). Figures come from `optuna.visualization` (plotly).
 from __future__ import annotations
 
 import html
+import warnings
 from pathlib import Path
 
 __all__ = ["write_report"]
@@ -29,7 +30,9 @@ def _figures(tun, studies, done) -> list[tuple[str, object | str]]:
             title = f"{label}: parameter importance for {name}"
             try:
                 kw = {} if i is None else {"target": (lambda t, i=i: t.values[i])}
-                figs.append((title, vis.plot_param_importances(study, target_name=name, **kw)))
+                with warnings.catch_warnings():  # the evaluator's note that it ranks for low target values
+                    warnings.simplefilter("ignore", UserWarning)
+                    figs.append((title, vis.plot_param_importances(study, target_name=name, **kw)))
             except (ValueError, RuntimeError, ZeroDivisionError) as exc:  # e.g. one gain, or too few distinct trials
                 figs.append((title, f"not available: {exc}"))
     return figs
