@@ -704,9 +704,9 @@ def post_fault_rms(t, x, onsets, window, *, valid=None) -> np.ndarray:
 def recovery_time(t, e, onsets, band, *, valid=None) -> np.ndarray:
     """Recovery time after the faults, ``max_f T_rec(t_f)``; returns (...,) in s.
 
-    ``T_rec(t_f) = t_r − t_f`` with t_r the first sample time in [t_f, t_next] after
-    which every channel stays in its band, ``|e_i| <= band_i`` for all i, up to the
-    next distinct onset t_next (or the end of the valid record). `band` is a scalar
+    ``T_rec(t_f) = t_r − t_f`` with t_r the first sample time in [t_f, t_next) after
+    which every channel stays in its band, ``|e_i| <= band_i`` for all i, up to (not
+    including) the next distinct onset t_next, or to the end of the valid record. `band` is a scalar
     or one value per channel, in the channel's unit (m, rad), > 0. Never back in the
     band (the last sample judged is outside, or NaN): ``inf``. Never out of the band
     after the onset: the first sample's delay after t_f (0 on the sample grid). No
@@ -716,6 +716,7 @@ def recovery_time(t, e, onsets, band, *, valid=None) -> np.ndarray:
     e = _check_signal(e, "e", t.size)
     band = _check_tol(band)
     mask, a = _onset_windows(t, e.shape[:-2], onsets, None, valid)
+    mask = mask & (t < _next_onsets(a)[..., None])  # the next onset's sample belongs to the next fault
     inside = np.all(np.abs(e) <= band, axis=-1)[..., None, :]  # (*batch, 1, T); NaN is outside
     idx = np.arange(t.size)
     last_out = np.max(np.where(mask & ~inside, idx, -1), axis=-1)  # (*batch, k)
