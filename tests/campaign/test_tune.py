@@ -233,3 +233,30 @@ def test_shipped_tuned_scenarios_come_from_the_bundled_specs():
         tun = load_tuning(rec.spec)
         assert rec.fingerprint == tun.fingerprint, f"{f}: produced by an older version of {rec.spec}"
         assert tune_mod.tuned_file_stem(tun, rec.method) == f[:-5]
+
+
+def test_cmaes_sampler_is_deterministic_and_keeps_the_budget(tmp_path):
+    spec = _spec(tmp_path, trials=4)
+    spec.write_text(spec.read_text() + "sampler: cmaes\n")
+    a = tune(spec, tmp_path / "a", workers=1, holdout=False)
+    tune(spec, tmp_path / "b", workers=1, holdout=False)
+    assert a["trials_per_method"] == {"soft": 4, "stiff": 4}
+    pd.testing.assert_frame_equal(_trials(tmp_path / "a"), _trials(tmp_path / "b"))
+
+
+def test_dask_cluster_gives_the_same_study(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    spec = _spec(tmp_path, trials=3)
+    tune(spec, tmp_path / "local", workers=1, holdout=False)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        tune(spec, tmp_path / "dask", scheduler=cluster.scheduler_address, holdout=False)
+    pd.testing.assert_frame_equal(_trials(tmp_path / "local"), _trials(tmp_path / "dask"))
+
+
+def test_storage_url_sqlite(tmp_path):
+    spec = _spec(tmp_path, trials=2)
+    url = f"sqlite:///{tmp_path / 'study.db'}"
+    s = tune(spec, tmp_path / "o", workers=1, holdout=False, storage=url)
+    assert s["storage"] == url and (tmp_path / "study.db").exists() and not (tmp_path / "o" / "study.journal").exists()
+    with pytest.raises(ValueError, match="--resume"):
+        tune(spec, tmp_path / "o2", workers=1, holdout=False, storage=url)

@@ -48,7 +48,8 @@ mid-trial may differ from an uninterrupted one.)
 **Statistics.** Per trial: the divergence rate (fraction of runs not ``ok``) and, for
 each objective, the statistic (median, mean, p95, max) of the per-run metric over the
 runs that did not diverge (inf when none completed: the worst value). A trial whose
-divergence rate exceeds `max_divergence` is infeasible (the samplers' constraint).
+divergence rate exceeds `max_divergence` is infeasible (a constraint TPE and NSGA-II
+sample with; CMA-ES ignores it while sampling, the choice of the best still does not).
 Best per method: the feasible trial with the best value (single objective), or the
 member of the feasible Pareto front with the smallest Σ_i f_i / |f_i(start)| (several).
 """
@@ -536,7 +537,8 @@ def tune(
                 except KeyError as exc:
                     raise tun.error(f"{exc.args[0]} (method {label!r})", ("objectives",)) from None
                 trial.set_user_attr("divergence_rate", div)
-                trial.set_constraint("divergence_rate", div - spec.max_divergence)  # feasible when ≤ 0
+                if tun.multi or spec.sampler != "cmaes":  # CMA-ES has no constraint handling (the best is still feasible)
+                    trial.set_constraint("divergence_rate", div - spec.max_divergence)  # feasible when ≤ 0
                 trial.set_user_attr("start", bool(trial.user_attrs.get("start", False)))
                 studies[label].tell(trial, values if tun.multi else values[0])
                 b = best_trial(tun, _complete(studies[label]))
@@ -594,7 +596,7 @@ def tuned_scenario(tun: Tuning, method: str, trial) -> dict:
         cur: Any = data
         for p in parse_path(k):
             cur = cur[p]
-        gains[k] = cur
+        gains[k] = copy.deepcopy(cur)  # its own object: no YAML alias in the written file
     data["name"] = f"{data['name']}_tuned"
     data["description"] = (f"{data.get('description', '')} — gains tuned with an equal budget by `auvftc tune {tun.spec.name}` "
                            f"(trial {trial.user_attrs['index']} of {len(tun.spec.methods)} × {tun.spec.trials}; {vals} on the tuning runs)").strip(" —")
