@@ -463,8 +463,9 @@ def run_loop(
             log_u_applied[k] = u_app
             if log_nu is not None:
                 log_nu[k] = nu
-                log_u_cmd[k] = u_cmd
                 log_tau[k] = tau
+            if log_u_cmd is not None:
+                log_u_cmd[k] = u_cmd
             if log_eta_dot_ref is not None:
                 log_eta_dot_ref[k] = ref.eta_dot
             if actuators.faults and full_record:
