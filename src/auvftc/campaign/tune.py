@@ -85,7 +85,6 @@ _PER_DOF = ("rms", "mate", "max_abs", "iae", "ise", "itae", "itse", "settling", 
 _SCALAR = ("settling_all", "energy", "chattering", "est_vel_settling", "est_vel_rms_early", "ft_recovery",
            "saturated_fraction", "fdi_false_alarm", "fdi_delay", "fdi_missed")
 _DOFS = ("x", "y", "z", "phi", "theta", "psi")
-_TYPE_TAGS = {"str", "list[str]", "float", "int", "bool", "dict[str,any]"}  # pydantic's union-branch names in error locations
 
 
 class _Strict(BaseModel):
@@ -103,11 +102,11 @@ class GainSpec(_Strict):
     @model_validator(mode="after")
     def _range(self):
         if not self.low < self.high:
-            raise ValueError(f"low: must be below high, got low={self.low}, high={self.high}")
+            raise ValueError(f"the range needs low < high, got low = {self.low}, high = {self.high}")
         if self.log and not self.low > 0:
-            raise ValueError(f"low: a log range needs low > 0, got {self.low}")
+            raise ValueError(f"a log range needs low > 0, got low = {self.low}")
         if self.scale and not self.low <= 1.0 <= self.high:
-            raise ValueError(f"low: a factor range must contain 1 (the start point), got [{self.low}, {self.high}]")
+            raise ValueError(f"a factor range must contain 1 (the start point), got [{self.low}, {self.high}]")
         return self
 
 
@@ -264,13 +263,9 @@ def load_tuning(path: str | Path) -> Tuning:
     try:
         spec = TuneSpec.model_validate(data)
     except ValidationError as exc:
-        e = exc.errors()[0]
-        msg = {"extra_forbidden": "unknown key", "missing": "missing required key"}.get(e["type"], e["msg"])
-        msg = msg.removeprefix("Value error, ")
-        if e["type"] not in ("extra_forbidden", "missing") and "input" in e and not isinstance(e["input"], (dict, list)):
-            msg += f" (got {e['input']!r})"
-        loc = tuple(p for p in e["loc"] if not (isinstance(p, str) and (p in _TYPE_TAGS or p.startswith(("function-", "literal[")))))
-        raise err(msg, loc) from None
+        from ..scenario.build import pydantic_error
+
+        raise pydantic_error(exc, tun) from None
     tun.spec = spec
     params, draw_seed = {}, spec.draw_seed
     if spec.campaign is not None:
