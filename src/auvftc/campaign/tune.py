@@ -111,9 +111,13 @@ class GainSpec(_Strict):
 
 
 class TuneMethod(_Strict):
+    """A method: its scenario, tuning-only overrides, the gains to tune, and (`also`) other
+    scenarios of the same method that get the tuned gains too (e.g. a study's fault-free case)."""
+
     scenario: str
     overrides: dict[str, Any] = Field(default_factory=dict)
     gains: dict[str, GainSpec] = Field(min_length=1)
+    also: list[str] = Field(default_factory=list)
 
 
 class Objective(_Strict):
@@ -185,6 +189,7 @@ class Tuning:
     tuning_data: dict[str, dict]        # ... with the tuning-only overrides
     start: dict[str, dict[str, float]]  # start point (Optuna parameters) per method
     lines: dict = field(default_factory=dict, repr=False)
+    also_data: dict[str, dict[str, dict]] = field(default_factory=dict)  # method -> other scenario stem -> data
 
     def error(self, msg: str, loc=()) -> ScenarioError:
         return ScenarioError(msg, file=self.file, path=tuple(loc), line=line_of(self.lines, tuple(loc)))
@@ -193,14 +198,17 @@ class Tuning:
     def multi(self) -> bool:
         return len(self.spec.objectives) > 1
 
-    def gains_data(self, method: str, params: dict[str, float], *, tuning: bool = True) -> dict:
-        """The method's scenario data with the gains `params` (Optuna parameters) applied."""
-        data = copy.deepcopy(self.tuning_data[method] if tuning else self.scenario_data[method])
+    def gains_data(self, method: str, params: dict[str, float], *, tuning: bool = True, scenario: dict | None = None) -> dict:
+        """The method's scenario data (or `scenario`) with the gains `params` (Optuna parameters) applied."""
+        if scenario is not None:
+            data = copy.deepcopy(scenario)
+        else:
+            data = copy.deepcopy(self.tuning_data[method] if tuning else self.scenario_data[method])
         for path_s, g in self.spec.methods[method].gains.items():
             path = parse_path(path_s)
             value = float(params[path_s])
             if g.scale:
-                cur = current_value(self.scenario_data[method], path)
+                cur = current_value(data, path)
                 value = [float(c) * value for c in cur] if isinstance(cur, list) else float(cur) * value
             set_path(data, path, value)
         return data
@@ -312,6 +320,21 @@ def load_tuning(path: str | Path) -> Tuning:
                     raise err(f"the start point {cur!r} lies outside [low, high] = [{g.low}, {g.high}]", loc)
                 start[path_s] = float(cur)
         tun.start[label] = start
+        tun.also_data[label] = {}
+        for i, other in enumerate(m.also):
+            try:
+                odata = yaml.safe_load(load_scenario(other).text)
+            except ScenarioError as exc:
+                raise err(f"{exc}", ("methods", label, "also", i)) from None
+            odata.pop("tuned", None)
+            for path_s, g in m.gains.items():
+                try:
+                    ocur = current_value(odata, parse_path(path_s))
+                except KeyError as exc:
+                    raise err(f"no such scenario key {exc.args[0]!r} in {other}", ("methods", label, "also", i)) from None
+                if g.scale and ocur != current_value(sdata, parse_path(path_s)):
+                    raise err(f"{path_s}: a factor gain needs the same start value in {other} as in {m.scenario}", ("methods", label, "also", i))
+            tun.also_data[label][Path(other).stem] = odata
         for key in params:
             try:
                 set_path(copy.deepcopy(tun.tuning_data[label]), parse_path(key), 0)
@@ -580,9 +603,10 @@ def tuned_file_stem(tun: Tuning, method: str) -> str:
     return stem if stems.count(stem) == 1 else f"{stem}_{method}"
 
 
-def tuned_scenario(tun: Tuning, method: str, trial) -> dict:
-    """Scenario data of `method` with the gains of `trial`, recording what produced it."""
-    data = tun.gains_data(method, trial.params, tuning=False)
+def tuned_scenario(tun: Tuning, method: str, trial, scenario: dict | None = None) -> dict:
+    """Scenario data of `method` (or its other scenario `scenario`, see ``also``) with the
+    gains of `trial`, recording what produced it."""
+    data = tun.gains_data(method, trial.params, tuning=False, scenario=scenario)
     m = tun.spec.methods[method]
     objs = [o.label for o in tun.spec.objectives]
     vals = ", ".join(f"{o} = {v:.6g}" for o, v in zip(objs, trial.values))
@@ -624,12 +648,21 @@ def _write_results(tun: Tuning, out: Path, studies: dict, done: dict, ex: _Execu
         bests[label] = b
         if b is None:
             continue
-        data = tuned_scenario(tun, label, b)
-        text = f"# written by auvftc tune {spec.name} (spec fingerprint {tun.fingerprint})\n" + yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=120)
-        fname = tdir / f"{tuned_file_stem(tun, label)}.yaml"
-        scenario_from_text(text, str(fname))  # what is written must validate
-        fname.write_text(text)
-        files[label] = str(fname)
+        targets = [(tuned_file_stem(tun, label), None)] + list(tun.also_data[label].items())
+        for i, (stem, other) in enumerate(targets):
+            data = tuned_scenario(tun, label, b, other)
+            if other is not None:
+                data["tuned"]["tuning_overrides"] = {}
+                data["tuned"]["applied_from"] = Path(spec.methods[label].scenario).stem
+                data["description"] += f"; the gains were tuned on {data['tuned']['applied_from']} and copied here"
+            text = f"# written by auvftc tune {spec.name} (spec fingerprint {tun.fingerprint})\n" + yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=120)
+            fname = tdir / f"{stem}.yaml"
+            scenario_from_text(text, str(fname))  # what is written must validate
+            fname.write_text(text)
+            if i == 0:
+                files[label] = str(fname)
+            else:
+                files[f"{label} ({stem})"] = str(fname)
     summary: dict[str, Any] = {
         "spec": spec.name, "fingerprint": tun.fingerprint, "storage": storage_name,
         "objectives": [o.label for o in spec.objectives], "runs_per_trial": spec.runs,

@@ -232,6 +232,9 @@ class TunedSpec(_Strict):
     `trial` the trial whose gains these are, `objective` and `value` what it scored on
     the tuning runs, `gains` the tuned values by scenario path, and `tuning_overrides`
     the settings the tuning campaign applied on top of this file (e.g. a shorter run).
+    `applied_from` names the scenario that was tuned when these gains were tuned on a
+    sibling scenario of the same method (e.g. the fault case) and copied here; then
+    `value` is the sibling's.
     """
 
     spec: str
@@ -242,6 +245,7 @@ class TunedSpec(_Strict):
     value: list[float]
     gains: dict[str, Any]
     tuning_overrides: dict[str, Any] = Field(default_factory=dict)
+    applied_from: str | None = None
 
 
 class ScenarioModel(_Strict):

@@ -14,6 +14,7 @@ holdout: {runs: 8, seed: 92000}
 methods:
   faulty:
     scenario: s000_rnn_smo
+    also: [s000_rnn_smo_nofault]         # the fault-free case gets the same tuned gains
     overrides: {timing: {duration: 50.0}}
     gains:
       controller.Lambda: {low: 1.0, high: 20.0, log: true}    # sliding-surface gain (5)

@@ -11,12 +11,14 @@ holdout: {runs: 16, seed: 92002}
 methods:
   proposed:
     scenario: s002_proposed_faults
+    also: [s002_proposed_nofault]        # the fault-free case gets the same tuned gains
     gains:
       controller.lambda_1: {low: 3.0, high: 60.0, log: true}   # sliding-surface gain (default 15)
       controller.k1: {low: 1.0, high: 40.0, log: true}         # reaching-law gains (defaults 8, 0.8)
       controller.k2: {low: 0.05, high: 0.99, log: true}       # must lie in (0, 1)
   traditional:
     scenario: s002_traditional_faults
+    also: [s002_traditional_nofault]
     gains:
       controller.lambda_1: {low: 3.0, high: 60.0, log: true}
       controller.q_exp: {low: 1.0, high: 40.0, log: true}      # exponential reaching law (8, 0.8)
