@@ -260,3 +260,27 @@ def test_storage_url_sqlite(tmp_path):
     assert s["storage"] == url and (tmp_path / "study.db").exists() and not (tmp_path / "o" / "study.journal").exists()
     with pytest.raises(ValueError, match="--resume"):
         tune(spec, tmp_path / "o2", workers=1, holdout=False, storage=url)
+
+
+def test_also_scenarios_get_the_same_tuned_gains(tmp_path):
+    spec = _spec(tmp_path, trials=3)
+    calm = tmp_path / "soft_calm.yaml"
+    calm.write_text(SCEN.format(name="soft_calm", kd=60.0).split("actuators:")[0])  # the fault-free case
+    spec.write_text(spec.read_text().replace("    scenario: " + str(tmp_path / "soft.yaml") + "\n",
+                                             "    scenario: " + str(tmp_path / "soft.yaml") + f"\n    also: [{calm}]\n"))
+    s = tune(spec, tmp_path / "o", workers=1, holdout=False)
+    other = load_scenario(s["tuned_files"]["soft (soft_calm)"])
+    tuned = load_scenario(s["tuned_files"]["soft"])
+    assert other.model.tuned.applied_from == "soft" and other.model.actuators.faults == []
+    assert other.model.controller.params == tuned.model.controller.params
+    assert other.model.tuned.gains == tuned.model.tuned.gains
+
+
+def test_also_scenario_with_a_different_start_for_a_factor_gain_is_rejected(tmp_path):
+    spec = _spec(tmp_path, trials=3)
+    other = tmp_path / "soft_other.yaml"
+    other.write_text(SCEN.format(name="soft_other", kd=99.0))
+    spec.write_text(spec.read_text().replace("    scenario: " + str(tmp_path / "soft.yaml") + "\n",
+                                             "    scenario: " + str(tmp_path / "soft.yaml") + f"\n    also: [{other}]\n"))
+    with pytest.raises(ScenarioError, match=r"methods\.soft\.also\[0\].*same start value"):
+        load_tuning(spec)

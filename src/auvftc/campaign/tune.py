@@ -563,7 +563,9 @@ def tune(
                 best[label] = list(b.values) if b is not None else None
                 if on_trial:
                     on_trial(label, n, values, best[label])
-        wall = time.perf_counter() - t0
+        first = next(iter(studies.values()))  # the wall time of every session so far (a resumed study adds to it)
+        wall = float(first.user_attrs.get("wall_time_s", 0.0)) + time.perf_counter() - t0
+        first.set_user_attr("wall_time_s", wall)
         done = {label: _complete(study) for label, study in studies.items()}
         counts = {label: len(v) for label, v in done.items()}
         if len(set(counts.values())) != 1:
