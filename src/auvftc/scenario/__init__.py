@@ -69,7 +69,11 @@ def scenario_from_text(text: str, file: str = "<scenario>", *, check: bool = Tru
 
 
 def load_scenario(path_or_name: str | Path) -> Scenario:
-    """Load a scenario file, or a bundled scenario by name (``auvftc list scenarios``)."""
+    """Load a scenario file, or a bundled scenario by name (``auvftc list scenarios``).
+
+    ``tuned/<name>`` loads the bundled scenario <name> with the gains tuned by its study's
+    bundled tuning spec (``auvftc tune``; not listed by `list_scenarios`).
+    """
     p = Path(path_or_name)
     if p.suffix in (".yaml", ".yml") or p.exists():
         if not p.is_file():
