@@ -181,7 +181,7 @@ class Tuning:
     spec: TuneSpec
     file: str
     text: str
-    fingerprint: str
+    fingerprint: str                    # `study_fingerprint`
     parameters: dict[str, str]
     draw_seed: int
     distributions: dict[tuple, Distribution]
@@ -264,7 +264,7 @@ def load_tuning(path: str | Path) -> Tuning:
         path = res
     text = path.read_text()
     data, lines = load_yaml_with_lines(text, str(path))
-    tun = Tuning(None, str(path), text, hashlib.sha256(text.encode()).hexdigest()[:16], {}, 0, {}, {}, {}, {}, lines)  # type: ignore[arg-type]
+    tun = Tuning(None, str(path), text, "", {}, 0, {}, {}, {}, {}, lines)  # type: ignore[arg-type]
     err = tun.error
     if not isinstance(data, dict):
         raise err("a tuning spec must be a mapping")
@@ -350,7 +350,20 @@ def load_tuning(path: str | Path) -> Tuning:
             except ScenarioError as exc:
                 raise err(f"{what} of the gains gives an invalid scenario: {exc.path + ': ' if exc.path else ''}{exc.message}",
                           ("methods", label)) from None
+    tun.fingerprint = study_fingerprint(tun)
     return tun
+
+
+def study_fingerprint(tun: Tuning) -> str:
+    """SHA-256 (16 hex digits) of everything that defines the study's trials: the validated spec
+    without its description, `also` lists and trial budget (a longer study extends a shorter one
+    trial for trial), the resolved campaign parameters and draw seed, and each method's scenario
+    data with its tuning overrides. Comments, layout and a campaign file's unused parts do not count;
+    an edited method scenario does."""
+    spec = tun.spec.model_dump(mode="json", exclude={"description": True, "trials": True,
+                                                     "methods": {m: {"also"} for m in tun.spec.methods}})
+    blob = {"spec": spec, "parameters": tun.parameters, "draw_seed": tun.draw_seed, "scenarios": tun.tuning_data}
+    return hashlib.sha256(json.dumps(blob, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
 # --------------------------------------------------------------------------
@@ -605,7 +618,7 @@ def tuned_file_stem(tun: Tuning, method: str) -> str:
     return stem if stems.count(stem) == 1 else f"{stem}_{method}"
 
 
-def tuned_scenario(tun: Tuning, method: str, trial, scenario: dict | None = None) -> dict:
+def tuned_scenario(tun: Tuning, method: str, trial, scenario: dict | None = None, trials: int | None = None) -> dict:
     """Scenario data of `method` (or its other scenario `scenario`, see ``also``) with the
     gains of `trial`, recording what produced it."""
     data = tun.gains_data(method, trial.params, tuning=False, scenario=scenario)
@@ -620,12 +633,13 @@ def tuned_scenario(tun: Tuning, method: str, trial, scenario: dict | None = None
         gains[k] = copy.deepcopy(cur)  # its own object: no YAML alias in the written file
     data["name"] = f"{data['name']}_tuned"
     data["description"] = (f"{data.get('description', '')} — gains tuned with an equal budget by `auvftc tune {tun.spec.name}` "
-                           f"(trial {trial.user_attrs['index']} of {len(tun.spec.methods)} × {tun.spec.trials}; {vals} on the tuning runs)").strip(" —")
+                           f"(trial {trial.user_attrs['index']} of {len(tun.spec.methods)} × {trials or tun.spec.trials}; {vals} on the tuning runs)").strip(" —")
     data["tuned"] = {
         "spec": tun.spec.name,
         "fingerprint": tun.fingerprint,
         "method": method,
         "trial": int(trial.user_attrs["index"]),
+        "trials": int(trials or tun.spec.trials),
         "objective": objs,
         "value": [float(v) for v in trial.values],
         "gains": gains,
@@ -652,7 +666,7 @@ def _write_results(tun: Tuning, out: Path, studies: dict, done: dict, ex: _Execu
             continue
         targets = [(tuned_file_stem(tun, label), None)] + list(tun.also_data[label].items())
         for i, (stem, other) in enumerate(targets):
-            data = tuned_scenario(tun, label, b, other)
+            data = tuned_scenario(tun, label, b, other, trials=len(trials))
             if other is not None:
                 data["tuned"]["tuning_overrides"] = {}
                 data["tuned"]["applied_from"] = Path(spec.methods[label].scenario).stem

@@ -228,8 +228,8 @@ class LimitsSpec(_Strict):
 class TunedSpec(_Strict):
     """Where tuned gains come from (written by ``auvftc tune``; informative, never read by a run).
 
-    `spec` and `fingerprint` (SHA-256 of the tuning spec's text) name the tuning study,
-    `trial` the trial whose gains these are, `objective` and `value` what it scored on
+    `spec` and `fingerprint` (``campaign.tune.study_fingerprint``) name the tuning study,
+    `trial` the trial whose gains these are (of `trials` per method), `objective` and `value` what it scored on
     the tuning runs, `gains` the tuned values by scenario path, and `tuning_overrides`
     the settings the tuning campaign applied on top of this file (e.g. a shorter run).
     `applied_from` names the scenario that was tuned when these gains were tuned on a
@@ -241,6 +241,7 @@ class TunedSpec(_Strict):
     fingerprint: str
     method: str
     trial: int = Field(ge=0)
+    trials: int = Field(ge=1)
     objective: list[str]
     value: list[float]
     gains: dict[str, Any]
