@@ -656,6 +656,15 @@ def _onset_windows(t, batch_shape, onsets, window, valid):
     return mask, a
 
 
+def _window_span(t, x, mask):
+    """t, x (..., T, n) and mask (..., k, T) cut to the samples some window covers (less memory)."""
+    cols = np.flatnonzero(np.any(mask.reshape(-1, t.size), axis=0))
+    if cols.size == 0:
+        return t[:1], x[..., :1, :], mask[..., :1]
+    lo, hi = cols[0], cols[-1] + 1
+    return t[lo:hi], x[..., lo:hi, :], mask[..., lo:hi]
+
+
 def post_fault_peak(t, e, onsets, window, *, valid=None) -> np.ndarray:
     """Post-fault peak deviation per channel, ``max_f max_{t ∈ W(t_f)} |e_i(t)|``; (..., n).
 
@@ -666,6 +675,7 @@ def post_fault_peak(t, e, onsets, window, *, valid=None) -> np.ndarray:
     t = _check_t(t)
     e = _check_signal(e, "e", t.size)
     mask, _ = _onset_windows(t, e.shape[:-2], onsets, window, valid)
+    t, e, mask = _window_span(t, e, mask)
     sel = np.any(mask, axis=-2)  # union of the windows (*batch, T)
     peak = np.max(np.where(sel[..., None], np.abs(e), -np.inf), axis=-2)
     return np.where(np.any(sel, axis=-1)[..., None], peak, np.nan)
@@ -681,6 +691,7 @@ def post_fault_iae(t, e, onsets, window, *, valid=None) -> np.ndarray:
     t = _check_t(t)
     e = _check_signal(e, "e", t.size)
     mask, _ = _onset_windows(t, e.shape[:-2], onsets, window, valid)
+    t, e, mask = _window_span(t, e, mask)
     per, _ = _trapz(t, np.abs(e)[..., None, :, :], mask)  # (*batch, k, n), NaN for empty windows
     return np.where(np.all(np.isnan(per), axis=-2), np.nan, np.nansum(per, axis=-2))
 
@@ -694,6 +705,7 @@ def post_fault_rms(t, x, onsets, window, *, valid=None) -> np.ndarray:
     t = _check_t(t)
     x = _check_signal(x, "x", t.size)
     mask, _ = _onset_windows(t, x.shape[:-2], onsets, window, valid)
+    t, x, mask = _window_span(t, x, mask)
     per, dur = _trapz(t, (x * x)[..., None, :, :], mask)
     total = np.nansum(per, axis=-2)
     D = np.sum(dur, axis=-1)
