@@ -284,3 +284,12 @@ def test_also_scenario_with_a_different_start_for_a_factor_gain_is_rejected(tmp_
                                              "    scenario: " + str(tmp_path / "soft.yaml") + f"\n    also: [{other}]\n"))
     with pytest.raises(ScenarioError, match=r"methods\.soft\.also\[0\].*same start value"):
         load_tuning(spec)
+
+
+def test_shipped_tuned_pd_of_study_003_reproduces_its_tuned_metric():
+    sc = load_scenario("tuned/s003_pd")
+    rec = sc.model.tuned
+    tun = load_tuning(rec.spec)
+    data = _merge(yaml.safe_load(sc.text), rec.tuning_overrides)
+    values, div = trial_statistics(tune_mod._evaluate(tun.campaign(rec.method, data), tun.spec.runs), tun.spec.objectives)
+    assert values == rec.value and div == 0.0

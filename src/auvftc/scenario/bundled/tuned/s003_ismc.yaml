@@ -1,4 +1,4 @@
-# written by auvftc tune t003_pulse (spec fingerprint 087fe4dd5e19749c)
+# written by auvftc tune t003_pulse (spec fingerprint 9e6f91c74d5bafa8)
 name: s003_ismc_tuned
 description: 'Study 003, Table II analogue: adaptive MIMO-ESO + integral SMC (Table I gains) on the pool robot, 0.2 s pulse
   at 87 s — gains tuned with an equal budget by `auvftc tune t003_pulse` (trial 5 of 2 × 12; median(rms_x + rms_y + rms_z)
@@ -91,9 +91,10 @@ metrics:
   tol: 0.05
 tuned:
   spec: t003_pulse
-  fingerprint: 087fe4dd5e19749c
+  fingerprint: 9e6f91c74d5bafa8
   method: ismc
   trial: 5
+  trials: 12
   objective:
   - median(rms_x + rms_y + rms_z)
   value:

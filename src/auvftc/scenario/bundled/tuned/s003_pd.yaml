@@ -1,4 +1,4 @@
-# written by auvftc tune t003_pulse (spec fingerprint 087fe4dd5e19749c)
+# written by auvftc tune t003_pulse (spec fingerprint 9e6f91c74d5bafa8)
 name: s003_pd_tuned
 description: 'Study 003, Table II analogue: conventional PD (reconstructed) on the pool robot, 0.2 s pulse at 87 s — gains
   tuned with an equal budget by `auvftc tune t003_pulse` (trial 7 of 2 × 12; median(rms_x + rms_y + rms_z) = 0.0291544 on
@@ -103,9 +103,10 @@ metrics:
   tol: 0.05
 tuned:
   spec: t003_pulse
-  fingerprint: 087fe4dd5e19749c
+  fingerprint: 9e6f91c74d5bafa8
   method: pd
   trial: 7
+  trials: 12
   objective:
   - median(rms_x + rms_y + rms_z)
   value:
