@@ -375,7 +375,8 @@ def _evaluate(campaign: Campaign, runs: int) -> pd.DataFrame:
     """Rows of one trial: the campaign's runs as one batch (`campaign.runner.run_batch`)."""
     from .runner import run_batch
 
-    return run_batch(campaign, list(range(runs)))[0]
+    with np.errstate(all="ignore"):  # candidates that diverge overflow on their way out: expected while tuning
+        return run_batch(campaign, list(range(runs)))[0]
 
 
 def trial_statistics(rows: pd.DataFrame, objectives: list[Objective]) -> tuple[list[float], float]:

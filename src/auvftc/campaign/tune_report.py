@@ -14,7 +14,10 @@ __all__ = ["write_report"]
 
 
 def _figures(tun, studies, done) -> list[tuple[str, object | str]]:
+    import optuna
     from optuna import visualization as vis
+
+    optuna.logging.set_verbosity(optuna.logging.ERROR)  # "trial omitted (inf)": the trials table lists them all
 
     figs: list[tuple[str, object | str]] = []
     for label, study in studies.items():
