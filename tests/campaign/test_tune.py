@@ -232,7 +232,11 @@ def test_shipped_tuned_scenarios_come_from_the_bundled_specs():
         rec = sc.model.tuned
         tun = load_tuning(rec.spec)
         assert rec.fingerprint == tun.fingerprint, f"{f}: produced by an older version of {rec.spec}"
-        assert tune_mod.tuned_file_stem(tun, rec.method) == f[:-5]
+        if rec.applied_from is None:
+            assert tune_mod.tuned_file_stem(tun, rec.method) == f[:-5]
+        else:  # a sibling scenario of the method (`also`) with the same gains
+            assert f[:-5] in tun.also_data[rec.method] and rec.applied_from == tune_mod.tuned_file_stem(tun, rec.method)
+            assert rec.gains == load_scenario(f"tuned/{rec.applied_from}").model.tuned.gains
 
 
 def test_cmaes_sampler_is_deterministic_and_keeps_the_budget(tmp_path):
