@@ -297,3 +297,18 @@ def test_shipped_tuned_pd_of_study_003_reproduces_its_tuned_metric():
     data = _merge(yaml.safe_load(sc.text), rec.tuning_overrides)
     values, div = trial_statistics(tune_mod._evaluate(tun.campaign(rec.method, data), tun.spec.runs), tun.spec.objectives)
     assert values == rec.value and div == 0.0
+
+
+def test_cli_tune_runs_and_refuses_to_overwrite_without_resume(tmp_path, capsys):
+    spec = _spec(tmp_path, trials=2)
+    out = tmp_path / "cli"
+    assert main(["tune", str(spec), "--out", str(out), "--workers", "1"]) == 0
+    text = capsys.readouterr().out
+    assert "held-out runs" in text and (out / "tuned" / "soft.yaml").exists() and (out / "report.html").exists()
+    assert main(["tune", str(spec), "--out", str(out), "--workers", "1"]) == 2
+    assert "--resume" in capsys.readouterr().err
+    assert main(["tune", str(spec), "--out", str(out), "--workers", "1", "--resume", "--trials", "3"]) == 0
+    assert json.loads((out / "summary.json").read_text())["trials_per_method"] == {"soft": 3, "stiff": 3}
+    # a study extended from 2 to 3 trials per method equals a 3-trial study from the start
+    tune(_spec(tmp_path, trials=3), tmp_path / "three", workers=1, holdout=False)
+    pd.testing.assert_frame_equal(_trials(out), _trials(tmp_path / "three"))
