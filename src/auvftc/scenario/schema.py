@@ -197,7 +197,8 @@ class DetectorSpec(_Strict):
     residual: the observer's ``output_error`` (‖y − ŷ‖) or its ``disturbance`` estimate
     (‖d̂‖); either a fixed `threshold` (residual's unit) or an adaptive one, mean + k·std
     of the residual over the fault-free `calibration` window [c0, c1] (s); `hold` (s)
-    debounce; alarms before `t_start` (s) ignored.
+    debounce; alarms before `t_start` (s) ignored. The scores (``fdi_*`` metrics) are
+    computed for runs whose observer logs the chosen residual, and left out otherwise.
     """
 
     residual: Literal["output_error", "disturbance"] = "disturbance"
