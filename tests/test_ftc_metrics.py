@@ -152,3 +152,23 @@ metrics: {fault_window: 1.5, recovery_band: 0.02}
     assert rb.metrics["ft_iae_x"][1] == pytest.approx(m["ft_iae_x"])
     with pytest.raises(Exception, match="recovery_band"):
         scenario_from_text(text.replace("recovery_band: 0.02", "recovery_band: -1"))
+
+
+def test_detector_scores_of_an_observer_run_equal_the_detector_on_its_logged_residual():
+    import yaml
+
+    from auvftc.scenario import load_scenario, scenario_from_text
+    from auvftc.scenario.build import build
+
+    data = yaml.safe_load(load_scenario("s003_ismc").text)
+    data["timing"]["duration"] = 20.0
+    data["environment"]["disturbances"][0].update(start=12.0, duration=3.0)
+    data["metrics"].update(fault_events=["disturbances"], fault_window=5.0,
+                           detector={"residual": "disturbance", "calibration": [4.0, 11.0], "k": 4.0})
+    res = build(scenario_from_text(yaml.safe_dump(data))).run()
+    m = res.metrics
+    det = ResidualDetector(k=4.0, calibration=(4.0, 11.0))
+    want = det.scores(res.t, residual_from(res.estimates["disturbance"]), [12.0], 5.0, valid=res.valid)
+    for k in ("false_alarm", "delay", "missed"):
+        np.testing.assert_equal(m[f"fdi_{k}"], want[k])
+    assert m["ft_peak_x"] >= 0 and "ft_est_rms_x" in m  # the ESO estimates the lumped disturbance
