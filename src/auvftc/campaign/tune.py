@@ -599,19 +599,6 @@ def tune(
 # --------------------------------------------------------------------------
 
 
-def _trials_frame(tun: Tuning, done: dict) -> pd.DataFrame:
-    rows = []
-    for label, trials in done.items():
-        for t in trials:
-            row = {"method": label, "index": t.user_attrs["index"], "optuna_number": t.number, "start": t.user_attrs.get("start", False),
-                   "divergence_rate": t.user_attrs["divergence_rate"],
-                   "feasible": t.user_attrs["divergence_rate"] <= tun.spec.max_divergence}
-            row.update({o.label: v for o, v in zip(tun.spec.objectives, t.values)})
-            row.update({f"gain {k}": v for k, v in t.params.items()})
-            rows.append(row)
-    return pd.DataFrame(rows)
-
-
 def tuned_file_stem(tun: Tuning, method: str) -> str:
     """``<scenario name>``, or ``<scenario name>_<method>`` when several methods tune the same scenario."""
     stems = [Path(m.scenario).stem for m in tun.spec.methods.values()]
@@ -655,7 +642,9 @@ def _write_results(tun: Tuning, out: Path, studies: dict, done: dict, ex: _Execu
     from ..scenario import scenario_from_text
 
     spec = tun.spec
-    frame = _trials_frame(tun, done)
+    from .tune_report import trials_frame
+
+    frame = trials_frame(tun, done)
     frame.to_csv(out / "trials.csv", index=False)
     tdir = out / "tuned"
     tdir.mkdir(exist_ok=True)

@@ -56,7 +56,6 @@ def _table(records: list[dict]) -> str:
 
 def write_report(tun, out: Path, studies, done, summary: dict) -> Path:
     """Write ``report.html`` in `out`; returns its path."""
-    from .tune import _trials_frame
 
     spec = tun.spec
     parts = [f"<h1>Tuning study {html.escape(spec.name)}</h1>",
@@ -84,10 +83,26 @@ def write_report(tun, out: Path, studies, done, summary: dict) -> Path:
             parts.append(fig.to_html(full_html=False, include_plotlyjs=True if first else False))
             first = False
     parts.append("<h2>All trials</h2>")
-    parts.append(_table(_trials_frame(tun, done).to_dict(orient="records")))
+    parts.append(_table(trials_frame(tun, done).to_dict(orient="records")))
     page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>auvftc tune " + html.escape(spec.name) + "</title>"
             "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse;font-size:12px}"
             "td,th{border:1px solid #ccc;padding:2px 6px}</style></head><body>" + "\n".join(parts) + "</body></html>")
     path = Path(out) / "report.html"
     path.write_text(page)
     return path
+
+
+def trials_frame(tun, done: dict):
+    """One row per trial of every method: index, objective values, divergence rate, feasibility, gains."""
+    import pandas as pd
+
+    rows = []
+    for label, trials in done.items():
+        for t in trials:
+            row = {"method": label, "index": t.user_attrs["index"], "optuna_number": t.number, "start": t.user_attrs.get("start", False),
+                   "divergence_rate": t.user_attrs["divergence_rate"],
+                   "feasible": t.user_attrs["divergence_rate"] <= tun.spec.max_divergence}
+            row.update({o.label: v for o, v in zip(tun.spec.objectives, t.values)})
+            row.update({f"gain {k}": v for k, v in t.params.items()})
+            rows.append(row)
+    return pd.DataFrame(rows)
