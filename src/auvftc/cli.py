@@ -170,26 +170,61 @@ def _study_keys(paper: str) -> list[str]:
     return keys
 
 
-def print_study_tables(rows, keys) -> None:
+def print_study_tables(rows, keys, info: dict | None = None, robustness: dict | None = None) -> None:
+    """The study tables (ours beside the paper, tuned column when bundled), then each study's robustness."""
     from .report.studies import STUDIES
 
+    info = info or {}
+    quick = " [quick: shortened runs, not the papers' settings]" if info.get("quick") else ""
+    tuned = info.get("tuned", {})
     for key in keys:
         st = STUDIES[key]
+        with_tuned = bool(tuned.get(key, {}).get("bundled"))
         for case in st.cases:
             crow = [r for r in rows if r.study == key and r.case == case.label]
-            table = Table(title=f"study {key} — {case.label}", title_justify="left")
+            table = Table(title=f"study {key} — {case.label}{quick}", title_justify="left")
             table.add_column("metric")
             for m in case.methods:
                 table.add_column(f"{m}\nours", justify="right")
                 table.add_column("paper", justify="right")
+                if with_tuned:
+                    table.add_column("tuned", justify="right")
             table.add_column("order ok?", justify="center")
+            if with_tuned:
+                table.add_column("tuned\norder ok?", justify="center")
             for r in crow:
                 cells = []
                 for m in case.methods:
                     cells += [_fmt(r.ours[m]) if r.ours.get(m) is not None else "—", _fmt(r.paper[m]) if m in r.paper else ""]
-                table.add_row(r.label, *cells, r.verdict)
+                    if with_tuned:
+                        v = (r.tuned or {}).get(m)
+                        cells.append(_fmt(v) if v is not None else "—")
+                table.add_row(r.label, *cells, r.verdict, *([r.tuned_verdict] if with_tuned else []))
             console.print(table)
+        if tuned and not with_tuned:
+            console.print(f"[dim]study {key}: no tuned gains are bundled[/dim]", highlight=False)
         console.print("[dim]reconstructed: " + "; ".join(st.reconstructions) + "[/dim]", highlight=False)
+        rob = (robustness or {}).get(key)
+        if rob and rob.get("ran"):
+            labels = [c["label"] for c in rob["choices"]]
+            table = Table(title=f"study {key} — robustness: runs in which the paper's ordering holds, k/n [95 % Wilson]{quick}",
+                          title_justify="left")
+            table.add_column("metric")
+            for i, lab in enumerate(labels):
+                table.add_column(f"{lab}\n({rob['runs'].get(lab, 0)} runs{', seeds only' if i == 0 else ''})", justify="right")
+            table.add_column("seeds × choices", justify="right")
+            table.add_column("verdict")
+            for c in rob["cells"]:
+                table.add_row(f"{c['case']}: {c['label']}" if len(st.cases) > 1 else c["label"], *[_frac_text(c["choices"].get(lab)) for lab in labels],
+                              _frac_text(c["pooled"]), c["verdict"])
+            console.print(table)
+
+
+def _frac_text(f: dict | None) -> str:
+    if not f or not f.get("n"):
+        return "—"
+    ci = f.get("ci")
+    return f"{f['k']}/{f['n']}" + (f" [{ci[0]:.2f}, {ci[1]:.2f}]" if ci else "")
 
 
 @app.command()
@@ -197,24 +232,47 @@ def reproduce(
     paper: str = typer.Argument("all", help="study key (000, 001, 002, 003, 004), a comma list, or 'all'"),
     out: Path = typer.Option(Path("results/reproduce"), "--out", "-o", help="output folder"),
     jobs: int = typer.Option(0, "--jobs", "-j", help="parallel processes for the runs (0: one per core; 1: sequential)"),
+    quick: bool = typer.Option(False, "--quick", help="shortened runs and fewer seeds (not the papers' settings; a first look)"),
+    runs: Optional[int] = typer.Option(None, "--runs", help="seeds per robustness campaign (default: each study's own)"),
+    robustness: bool = typer.Option(True, "--robustness/--no-robustness", help="run the robustness campaigns"),
+    log: Optional[Path] = typer.Option(None, "--log", help="also append a line per finished simulation to this file"),
 ):
-    """Run the bundled studies, print tables beside the papers' numbers, write figures and the HTML report."""
+    """Run the bundled studies, print tables beside the papers' numbers, write figures and the HTML report.
+
+    Besides each method's run, every study's comparison is repeated as paired campaigns over
+    seeds and the reconstruction choices its documentation flags as uncertain; the report
+    gives, per table cell, the fraction of runs in which the paper's ordering holds.
+    """
+    import json
+    import shlex
+
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from .report.reproduce import load_tables, run_studies
-    from .report.studies import STUDIES
+    from .report.reproduce import load_table_info, load_tables, run_studies
     from .scenario import ScenarioError
 
     keys = _study_keys(paper)
-    n_runs = sum(len(STUDIES[k].scenarios) for k in keys)
+    if runs is not None and runs < 1:
+        _fail(f"--runs: must be at least 1, got {runs}")
+    log_file = None
+    if log is not None:
+        try:
+            log_file = open(log, "a", buffering=1)
+        except OSError as exc:
+            _fail(f"--log {log}: {exc.strerror}")
+    command = " ".join(shlex.quote(a) for a in ["auvftc"] + sys.argv[1:])
     t0 = time.perf_counter()
-    with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed:.1f}/{task.total} runs"),
-                  TimeElapsedColumn(), console=err_console, transient=True) as prog:
-        task = prog.add_task("reproducing", total=n_runs)
-        state = {"i": 0}
 
+    def emit(line: str) -> None:
+        if log_file is not None:
+            log_file.write(f"{time.strftime('%H:%M:%S')} {line}\n")
+
+    emit(f"start: {command}")
+    with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed:.0f} simulations done"),
+                  TimeElapsedColumn(), console=err_console, transient=True) as prog:
+        task = prog.add_task("reproducing", total=None)
         n_jobs = jobs if jobs > 0 else (os.cpu_count() or 1)
-        state["done"] = 0
+        state = {"i": 0, "done": 0}
 
         def on_start(sk, name, i):
             state["i"] = i
@@ -228,36 +286,46 @@ def reproduce(
             state["done"] += 1
             if n_jobs > 1:
                 prog.update(task, description=f"{n_jobs} processes", completed=state["done"])
-            line = f"study {sk}: {name}: {res.status} ({res.wall_time:.1f} s)"
-            if str(res.status) != "ok":
+            line = f"[{time.perf_counter() - t0:6.1f} s] study {sk}: {name}: {res.status} ({res.wall_time:.1f} s)"
+            if str(res.status) != "ok" and res.reason:
                 line += f" — {res.reason}"
-            prog.console.print(line, highlight=False)
+            prog.console.print(line, highlight=False, soft_wrap=True)
+            emit(line)
 
         try:
-            prov = run_studies(keys, out, jobs=n_jobs, on_start=on_start, on_progress=on_progress, on_done=on_done)
+            prov = run_studies(keys, out, jobs=n_jobs, quick=quick, runs=runs, robustness=robustness, command=command,
+                               on_start=on_start, on_progress=on_progress, on_done=on_done)
         except (ScenarioError, ValueError, OSError) as exc:
+            emit(f"error: {exc}")
             _fail(str(exc))
-    print_study_tables(load_tables(out), keys)
-    console.print(
-        f"total wall time {time.perf_counter() - t0:.1f} s (simulation {prov['wall_time_s']:.1f} s); "
-        f"report: {out / 'report.html'}",
-        highlight=False,
-    )
+    rob_path = out / "robustness.json"
+    rob = json.loads(rob_path.read_text()) if rob_path.exists() else {}
+    print_study_tables(load_tables(out), keys, load_table_info(out), rob)
+    total = time.perf_counter() - t0
+    line = f"total wall time {total:.1f} s (simulation {prov['wall_time_s']:.1f} s); report: {out / 'report.html'}"
+    if quick:
+        line += " [quick: shortened runs, not the papers' settings]"
+    console.print(line, highlight=False, soft_wrap=True)
+    emit(line)
+    if log_file is not None:
+        log_file.close()
 
 
 @app.command()
 def report(result_dir: Path = typer.Argument(..., help="a folder written by `auvftc reproduce`")):
-    """Rebuild tables, figures and the HTML report from saved results, without simulating."""
+    """Rebuild tables, robustness fractions, figures and the HTML report from saved results, without simulating."""
     import json
 
-    from .report.reproduce import load_tables, write_outputs
+    from .report.reproduce import load_table_info, load_tables, write_outputs
 
     tables = result_dir / "tables.json"
     if not tables.exists():
         _fail(f"{result_dir}: no tables.json here; run `auvftc reproduce --out {result_dir}` first")
     keys = json.loads(tables.read_text())["studies"]
     write_outputs(result_dir, keys)
-    print_study_tables(load_tables(result_dir), keys)
+    rob_path = result_dir / "robustness.json"
+    rob = json.loads(rob_path.read_text()) if rob_path.exists() else {}
+    print_study_tables(load_tables(result_dir), keys, load_table_info(result_dir), rob)
     console.print(f"report: {result_dir / 'report.html'}")
 
 

@@ -87,14 +87,23 @@ def _per_dof(metric: str, label: str, unit_lin: str, values: dict[str, list[floa
     return tuple(rows)
 
 
-def ordering_verdict(ours: dict[str, float], row: Row) -> str:
+def ordering_verdict(ours: dict[str, float], row: Row, *, nonfinite: str = "skip") -> str:
     """'yes' / 'no' / 'n/a': does our ordering of methods agree with the paper's for this row?
 
     With paper values, methods are ranked by value (ties in the paper accept either
     order); with a claimed `order`, our values must be increasing along it; with a
-    `bound`, the proposed (single) value must not exceed it.
+    `bound`, the proposed (single) value must not exceed it. Missing and non-finite
+    values are left out (``nonfinite="skip"``) or count as the worst, +∞, which is
+    not better than another +∞ (``nonfinite="worst"``; 'n/a' when every value is).
     """
-    vals = {m: v for m, v in ours.items() if v is not None and math.isfinite(v)}
+    if nonfinite == "worst":
+        vals = {m: (v if v is not None and math.isfinite(v) else math.inf) for m, v in ours.items()}
+        if not vals or all(v == math.inf for v in vals.values()):
+            return "n/a"
+    elif nonfinite == "skip":
+        vals = {m: v for m, v in ours.items() if v is not None and math.isfinite(v)}
+    else:
+        raise ValueError(f"nonfinite: must be 'skip' or 'worst', got {nonfinite!r}")
     if row.bound is not None:
         if len(vals) != 1:
             return "n/a"
