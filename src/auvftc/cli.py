@@ -172,6 +172,8 @@ def _study_keys(paper: str) -> list[str]:
 
 def print_study_tables(rows, keys, info: dict | None = None, robustness: dict | None = None) -> None:
     """The study tables (ours beside the paper, tuned column when bundled), then each study's robustness."""
+    from rich.markup import escape as esc
+
     from .report.studies import STUDIES
 
     info = info or {}
@@ -182,10 +184,10 @@ def print_study_tables(rows, keys, info: dict | None = None, robustness: dict | 
         with_tuned = bool(tuned.get(key, {}).get("bundled"))
         for case in st.cases:
             crow = [r for r in rows if r.study == key and r.case == case.label]
-            table = Table(title=f"study {key} — {case.label}{quick}", title_justify="left")
+            table = Table(title=esc(f"study {key} — {case.label}{quick}"), title_justify="left")
             table.add_column("metric")
             for m in case.methods:
-                table.add_column(f"{m}\nours", justify="right")
+                table.add_column(esc(f"{m}\nours"), justify="right")
                 table.add_column("paper", justify="right")
                 if with_tuned:
                     table.add_column("tuned", justify="right")
@@ -199,7 +201,7 @@ def print_study_tables(rows, keys, info: dict | None = None, robustness: dict | 
                     if with_tuned:
                         v = (r.tuned or {}).get(m)
                         cells.append(_fmt(v) if v is not None else "—")
-                table.add_row(r.label, *cells, r.verdict, *([r.tuned_verdict] if with_tuned else []))
+                table.add_row(esc(r.label), *cells, r.verdict, *([r.tuned_verdict] if with_tuned else []))
             console.print(table)
         if tuned and not with_tuned:
             console.print(f"[dim]study {key}: no tuned gains are bundled[/dim]", highlight=False)
@@ -207,16 +209,17 @@ def print_study_tables(rows, keys, info: dict | None = None, robustness: dict | 
         rob = (robustness or {}).get(key)
         if rob and rob.get("ran"):
             labels = [c["label"] for c in rob["choices"]]
-            table = Table(title=f"study {key} — robustness: runs in which the paper's ordering holds, k/n [95 % Wilson]{quick}",
+            table = Table(title=esc(f"study {key} — robustness: runs in which the paper's ordering holds, k/n [95 % Wilson]{quick}"),
                           title_justify="left")
             table.add_column("metric")
             for i, lab in enumerate(labels):
-                table.add_column(f"{lab}\n({rob['runs'].get(lab, 0)} runs{', seeds only' if i == 0 else ''})", justify="right")
+                table.add_column(esc(f"{lab}\n({rob['runs'].get(lab, 0)} runs{', seeds only' if i == 0 else ''})"), justify="right")
             table.add_column("seeds × choices", justify="right")
             table.add_column("verdict")
             for c in rob["cells"]:
-                table.add_row(f"{c['case']}: {c['label']}" if len(st.cases) > 1 else c["label"], *[_frac_text(c["choices"].get(lab)) for lab in labels],
-                              _frac_text(c["pooled"]), c["verdict"])
+                table.add_row(esc(f"{c['case']}: {c['label']}" if len(st.cases) > 1 else c["label"]),
+                              *[esc(_frac_text(c["choices"].get(lab))) for lab in labels],
+                              esc(_frac_text(c["pooled"])), esc(c["verdict"]))
             console.print(table)
 
 
@@ -289,7 +292,7 @@ def reproduce(
             line = f"[{time.perf_counter() - t0:6.1f} s] study {sk}: {name}: {res.status} ({res.wall_time:.1f} s)"
             if str(res.status) != "ok" and res.reason:
                 line += f" — {res.reason}"
-            prog.console.print(line, highlight=False, soft_wrap=True)
+            prog.console.print(line, highlight=False, soft_wrap=True, markup=False)
             emit(line)
 
         try:
@@ -305,7 +308,7 @@ def reproduce(
     line = f"total wall time {total:.1f} s (simulation {prov['wall_time_s']:.1f} s); report: {out / 'report.html'}"
     if quick:
         line += " [quick: shortened runs, not the papers' settings]"
-    console.print(line, highlight=False, soft_wrap=True)
+    console.print(line, highlight=False, soft_wrap=True, markup=False)
     emit(line)
     if log_file is not None:
         log_file.close()

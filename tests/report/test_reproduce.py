@@ -1,15 +1,15 @@
 """The reproduction pipeline: tables against paper values, verdicts, saved results, the HTML report."""
 
 import json
+import math
+import re
 import shutil
 import subprocess
-import textwrap
 
 import pytest
 
 from auvftc.report import reproduce as rp
-from auvftc.report.studies import STUDIES, Case, Row, Study, ordering_verdict
-from auvftc.scenario import load_scenario
+from auvftc.report.studies import STUDIES, Row, ordering_verdict
 
 
 def test_ordering_verdicts():
@@ -26,6 +26,19 @@ def test_ordering_verdicts():
     assert ordering_verdict({"A": float("inf")}, bound) == "n/a"
 
 
+def test_ordering_verdict_counts_non_finite_as_worst_on_request():
+    row = Row("rms_x", "RMS X", paper={"A": 1.0, "B": 2.0})
+    inf = math.inf
+    assert ordering_verdict({"A": 0.1, "B": inf}, row) == "n/a"  # skipped by default
+    assert ordering_verdict({"A": 0.1, "B": inf}, row, nonfinite="worst") == "yes"
+    assert ordering_verdict({"A": inf, "B": 0.1}, row, nonfinite="worst") == "no"
+    assert ordering_verdict({"A": inf, "B": inf}, row, nonfinite="worst") == "n/a"
+    assert ordering_verdict({"A": None, "B": 3.0}, row, nonfinite="worst") == "no"
+    assert ordering_verdict({"A": inf}, Row("t", "t", bound=3.0), nonfinite="worst") == "no"
+    with pytest.raises(ValueError, match="nonfinite"):
+        ordering_verdict({"A": 1.0}, row, nonfinite="drop")
+
+
 def test_every_study_names_bundled_scenarios_and_known_metrics():
     for st in STUDIES.values():
         assert st.reconstructions, st.key
@@ -36,41 +49,11 @@ def test_every_study_names_bundled_scenarios_and_known_metrics():
                     assert set(row.paper) <= set(case.methods), (st.key, row.label)
 
 
-SCEN = """\
-name: {name}
-vehicle: pool_robot_60kg
-initial: {{eta: [0.2, 0.0, 0.0, 0.0, 0.0, 0.0]}}
-timing: {{duration: 6.0, dt_control: 0.05}}
-reference: {{type: set_point, eta: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}}
-controller: {{type: pd, kp: {kp}, kd: 120.0}}
-"""
-
-
-@pytest.fixture
-def fake_study(tmp_path, monkeypatch):
-    paths = {}
-    for name, kp in (("soft", 20.0), ("stiff", 200.0)):
-        p = tmp_path / f"{name}.yaml"
-        p.write_text(SCEN.format(name=name, kp=kp))
-        paths[name] = str(p)
-    st = Study(
-        key="zz",
-        title="fake",
-        note="none",
-        proposed="stiff",
-        cases=(Case("case", {"stiff": paths["stiff"], "soft": paths["soft"]},
-                    (Row("rms_x", "RMS X (m)", paper={"stiff": 0.01, "soft": 0.02}),
-                     Row("energy", "energy", order=("soft", "stiff")))),),
-        reconstructions=("none",),
-    )
-    monkeypatch.setitem(STUDIES, "zz", st)
-    return st
-
-
 def test_run_studies_writes_results_tables_and_report(tmp_path, fake_study):
     out = tmp_path / "out"
-    prov = rp.run_studies(["zz"], out)
+    prov = rp.run_studies(["zz"], out, robustness=False, command="pytest run")
     assert set(prov["runs"]) == {"stiff", "soft"}
+    assert prov["command"] == "pytest run"
     rows = rp.load_tables(out)
     rms = next(r for r in rows if r.key == "rms_x")
     assert rms.ours["stiff"] < rms.ours["soft"] and rms.verdict == "yes"
@@ -78,7 +61,9 @@ def test_run_studies_writes_results_tables_and_report(tmp_path, fake_study):
     energy = next(r for r in rows if r.key == "energy")
     assert energy.verdict in ("yes", "no")
     html = (out / "report.html").read_text()
-    assert "Study zz" in html and 'id="fig-zz"' in html and "data:image/png;base64" in html
+    assert "Study zz" in html and 'id="fig-zz-path"' in html and "id='summary'" in html and "id='toc'" in html
+    assert "<img src='data:image/png" not in html  # one figure set: static PNGs are exported and linked, not repeated
+    assert (out / "figures" / "zz_path.png").exists() and "figures/zz_path.png" in html
     # rebuilding from saved results gives the same tables without simulating
     before = json.loads((out / "tables.json").read_text())
     (out / "report.html").unlink()
@@ -87,19 +72,33 @@ def test_run_studies_writes_results_tables_and_report(tmp_path, fake_study):
     assert (out / "report.html").exists()
 
 
+_PROBE = """
+<script>window.addEventListener('load',()=>{
+  const figs=[...document.querySelectorAll('.js-plotly-plot')];
+  const missing=[];
+  for(const f of figs){
+    for(const [k,ax] of Object.entries(f.layout||{})){
+      if(!/^[xy]axis[0-9]*$/.test(k)) continue;
+      const t=ax.title&&(typeof ax.title==='string'?ax.title:ax.title.text);
+      if(!t && !ax.matches) missing.push(f.id+'.'+k);
+    }
+  }
+  const s=document.getElementById('summary');
+  const rows=s?s.querySelectorAll('tbody tr').length:0;
+  document.title='FIGS='+figs.length+';ERRS='+window.__errs.length+';NOTITLE='+missing.join(',')+';SUMMARY='+rows+';'+window.__errs.join('|');
+});</script></body>"""
+
+
 @pytest.mark.skipif(shutil.which("chromium") is None, reason="Debian chromium not installed (.ci/run installs it)")
-def test_report_renders_in_headless_chromium_without_js_errors(tmp_path, fake_study):
+def test_report_renders_in_headless_chromium_with_titled_axes_and_a_summary(tmp_path, fake_study):
     out = tmp_path / "out"
     rp.run_studies(["zz"], out)
     page = out / "report.html"
     probe = out / "probe.html"
-    # wrap the report: collect JS errors, then print the number of plotly figures and errors
+    # wrap the report: collect JS errors; then report figures, axes without a title, summary rows and errors
     probe.write_text(
         "<script>window.__errs=[];window.addEventListener('error',e=>window.__errs.push(String(e.message)));</script>"
-        + page.read_text().replace(
-            "</body>",
-            "<script>window.addEventListener('load',()=>{document.title='FIGS='+document.querySelectorAll('.js-plotly-plot').length+';ERRS='+window.__errs.length+';'+window.__errs.join('|')});</script></body>",
-        )
+        + page.read_text().replace("</body>", _PROBE)
     )
     cmd = [
         "chromium", "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
@@ -108,18 +107,103 @@ def test_report_renders_in_headless_chromium_without_js_errors(tmp_path, fake_st
     ]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr[-2000:]
-    dom = proc.stdout
-    import re
-
-    m = re.search(r"<title>FIGS=(\d+);ERRS=(\d+);(.*?)</title>", dom)
-    assert m, dom[:500]
-    assert int(m.group(2)) == 0, m.group(3)
-    assert int(m.group(1)) == 1  # one interactive figure per study
+    m = re.search(r"<title>FIGS=(\d+);ERRS=(\d+);NOTITLE=(.*?);SUMMARY=(\d+);(.*?)</title>", proc.stdout)
+    assert m, proc.stdout[:500]
+    assert int(m.group(2)) == 0, m.group(5)
+    assert int(m.group(1)) >= 3  # path, errors, thruster load (+ states)
+    assert m.group(3) == "", f"axes without a title: {m.group(3)}"
+    assert int(m.group(4)) == 1  # one summary row per study
 
 
 def test_parallel_runs_give_the_same_tables(tmp_path, fake_study):
     rp.run_studies(["zz"], tmp_path / "seq", jobs=1)
     rp.run_studies(["zz"], tmp_path / "par", jobs=2)
-    seq = json.loads((tmp_path / "seq" / "tables.json").read_text())
-    par = json.loads((tmp_path / "par" / "tables.json").read_text())
-    assert seq == par
+    for name in ("tables.json", "robustness.json"):
+        seq = json.loads((tmp_path / "seq" / name).read_text())
+        par = json.loads((tmp_path / "par" / name).read_text())
+        assert seq == par, name
+
+
+def test_tuned_column_when_every_method_has_tuned_gains(tmp_path, fake_study, monkeypatch):
+    from conftest import write_scenario
+
+    tdir = tmp_path / "tuned"
+    tdir.mkdir()
+    # "tuned" gains that swap the ordering: the stiff method made the softest
+    tuned = {"stiff": write_scenario(tdir, "stiff", 5.0), "soft": write_scenario(tdir, "soft", 20.0)}
+    monkeypatch.setattr(rp, "tuned_scenario", lambda name: tuned.get(rp.run_key(name)))
+    out = tmp_path / "out"
+    rp.run_studies(["zz"], out, robustness=False)
+    rows = rp.load_tables(out)
+    rms = next(r for r in rows if r.key == "rms_x")
+    assert rms.verdict == "yes" and rms.tuned_verdict == "no"
+    assert rms.tuned["soft"] < rms.tuned["stiff"] and rms.tuned["soft"] == pytest.approx(rms.ours["soft"])
+    assert (out / "zz" / "tuned" / "soft.metrics.json").exists()
+    info = json.loads((out / "tables.json").read_text())["tuned"]["zz"]
+    assert info == {"bundled": True, "missing": []}
+    html = (out / "report.html").read_text()
+    assert "reproduced? (tuned)" in html
+    # rebuilt from the saved results, the tuned column stays
+    rp.write_outputs(out, ["zz"])
+    assert next(r for r in rp.load_tables(out) if r.key == "rms_x").tuned_verdict == "no"
+
+
+def test_no_tuned_column_unless_every_method_has_tuned_gains(tmp_path, fake_study, monkeypatch):
+    from conftest import write_scenario
+
+    only = write_scenario(tmp_path / "..", "stiff_tuned", 300.0)
+    monkeypatch.setattr(rp, "tuned_scenario", lambda name: only if rp.run_key(name) == "stiff" else None)
+    out = tmp_path / "out"
+    prov = rp.run_studies(["zz"], out, robustness=False)
+    assert all(not e["tuned"] for e in prov["runs"].values())
+    assert all(r.tuned is None and r.tuned_verdict == "" for r in rp.load_tables(out))
+    assert json.loads((out / "tables.json").read_text())["tuned"]["zz"]["bundled"] is False
+    assert "No tuned gains are bundled for this study" in (out / "report.html").read_text()
+
+
+def test_bundled_tuned_lookup(tmp_path, monkeypatch):
+    import auvftc.scenario as scen
+
+    (tmp_path / "tuned").mkdir()
+    (tmp_path / "tuned" / "s003_pd.yaml").write_text("name: x\n")
+    monkeypatch.setattr(scen, "_bundled_dir", lambda: tmp_path)
+    assert rp.tuned_scenario("s003_pd") == "tuned/s003_pd"
+    assert rp.tuned_scenario("s003_ismc") is None
+    assert rp.tuned_for(STUDIES["003"]) is None
+
+
+def test_provenance_names_command_commit_versions_and_platform():
+    import importlib.metadata as md
+    import platform
+
+    p = rp.provenance_info("auvftc reproduce 003")
+    assert p["command"] == "auvftc reproduce 003"
+    assert p["dependencies"]["numpy"] == md.version("numpy") and "plotly" in p["dependencies"]
+    assert p["platform"] == platform.platform()
+    assert p["git_commit"] is None or re.fullmatch(r"[0-9a-f]{40}", p["git_commit"])
+
+
+def test_cli_quick_reproduce_logs_every_finished_simulation(tmp_path, fake_study, monkeypatch):
+    import sys
+
+    from typer.testing import CliRunner
+
+    from auvftc.cli import app
+
+    log = tmp_path / "run.log"
+    args = ["reproduce", "zz", "--quick", "--jobs", "1", "--out", str(tmp_path / "o"), "--log", str(log)]
+    monkeypatch.setattr(sys, "argv", ["auvftc"] + args)  # the command recorded is the one typed
+    res = CliRunner().invoke(app, args)
+    assert res.exit_code == 0, res.output
+    lines = log.read_text().splitlines()
+    prov = json.loads((tmp_path / "o" / "provenance.json").read_text())
+    n_sim = len(prov["runs"]) + len(prov["robustness_tasks"])
+    assert sum(": ok (" in ln for ln in lines) == n_sim
+    assert lines[0].endswith("start: auvftc reproduce zz --quick --jobs 1 --out " + str(tmp_path / "o") + " --log " + str(log))
+    assert "quick" in lines[-1] and "total wall time" in lines[-1]
+    text = " ".join(res.output.split())  # rich wraps long lines without a terminal
+    assert "[quick: shortened runs, not the papers' settings]" in text and "robustness" in text
+    assert "[case | stiff kp = 5]" in text  # labels in brackets are printed, not taken as markup
+    bad = CliRunner().invoke(app, ["reproduce", "zz", "--runs", "0", "--out", str(tmp_path / "b")])
+    assert bad.exit_code == 2 and "--runs" in bad.output and "Traceback" not in bad.output
+    assert not (tmp_path / "b").exists()

@@ -19,7 +19,7 @@ from ..rotations import wrap_angle
 from ..vehicle.model import DOF_NAMES
 from .studies import run_key
 
-__all__ = ["study_figures", "load_runs", "method_colors", "interactive_figures", "thruster_load", "STATE_LABELS",
+__all__ = ["study_figures", "load_runs", "method_colors", "interactive_figures", "figure_objects", "thruster_load", "STATE_LABELS",
            "PALETTE"]
 
 PALETTE = ("#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf")
@@ -164,6 +164,12 @@ def _state_title(name: str) -> str:
 # --------------------------------------------------------------------------- interactive (plotly)
 def interactive_figures(study, out_dir: Path, colors: dict[str, str], max_points: int = 2000) -> list[tuple[str, str]]:
     """(title, HTML div) of every interactive figure of a study (plotly.js is not included)."""
+    cfg = dict(full_html=False, include_plotlyjs=False, config={"responsive": True})
+    return [(title, fig.to_html(div_id=div_id, **cfg)) for title, div_id, fig in figure_objects(study, out_dir, colors, max_points)]
+
+
+def figure_objects(study, out_dir: Path, colors: dict[str, str], max_points: int = 2000) -> list[tuple[str, str, object]]:
+    """(title, element id, plotly Figure) of every interactive figure of a study."""
     import plotly.graph_objects as go
     from plotly.subplots import make_subplots
 
@@ -174,7 +180,6 @@ def interactive_figures(study, out_dir: Path, colors: dict[str, str], max_points
     first = runs[0].ds
     dofs = _active(first)
     stride = max(1, first["time"].size // max_points)
-    cfg = dict(full_html=False, include_plotlyjs=False, config={"responsive": True})
 
     def style(r: Run) -> dict:
         return dict(color=colors.get(r.method, "#444"), dash=_dash(study, r))
@@ -189,7 +194,7 @@ def interactive_figures(study, out_dir: Path, colors: dict[str, str], max_points
     fig.update_layout(title="horizontal path", height=520, margin=dict(l=60, r=20, t=50, b=50),
                       xaxis_title="y, east (m)", yaxis_title="x, north (m)")
     fig.update_yaxes(scaleanchor="x", scaleratio=1)
-    out.append(("horizontal path", fig.to_html(div_id=f"fig-{study.key}-path", **cfg)))
+    out.append(("horizontal path", f"fig-{study.key}-path", fig))
 
     # tracking errors
     fig = make_subplots(rows=len(dofs), cols=1, shared_xaxes=True, vertical_spacing=0.02)
@@ -203,7 +208,7 @@ def interactive_figures(study, out_dir: Path, colors: dict[str, str], max_points
         fig.update_yaxes(title_text=f"{_DOF_LABEL[d]} ({_UNIT[d]})", row=row, col=1)
     fig.update_xaxes(title_text="time (s)", row=len(dofs), col=1)
     fig.update_layout(title="tracking error η − η_d", height=140 + 150 * len(dofs), margin=dict(l=70, r=20, t=50, b=50))
-    out.append(("tracking errors", fig.to_html(div_id=f"fig-{study.key}-errors", **cfg)))
+    out.append(("tracking errors", f"fig-{study.key}-errors", fig))
 
     # thrusters: peak |u| and share at the limits per window
     fig = make_subplots(rows=2, cols=1, shared_xaxes=True, vertical_spacing=0.06)
@@ -219,7 +224,7 @@ def interactive_figures(study, out_dir: Path, colors: dict[str, str], max_points
     fig.update_yaxes(title_text="samples at a limit (%)", range=[-2, 102], row=2, col=1)
     fig.update_xaxes(title_text="time (s)", row=2, col=1)
     fig.update_layout(title="thruster load (applied commands, 200 windows)", height=520, margin=dict(l=70, r=20, t=50, b=50))
-    out.append(("thruster load", fig.to_html(div_id=f"fig-{study.key}-thrusters", **cfg)))
+    out.append(("thruster load", f"fig-{study.key}-thrusters", fig))
 
     # observer: velocity estimates against the truth
     est = [r for r in runs if "est_eta_dot" in r.ds and "sig_eta_dot" in r.ds]
@@ -238,7 +243,7 @@ def interactive_figures(study, out_dir: Path, colors: dict[str, str], max_points
         fig.update_xaxes(title_text="time (s)", row=len(dofs), col=1)
         fig.update_layout(title="observer: velocity estimate η̇̂ against the truth η̇", height=140 + 150 * len(dofs),
                           margin=dict(l=70, r=20, t=50, b=50))
-        out.append(("observer estimates", fig.to_html(div_id=f"fig-{study.key}-estimates", **cfg)))
+        out.append(("observer estimates", f"fig-{study.key}-estimates", fig))
 
     # controller states
     names = _states(runs)
@@ -260,7 +265,7 @@ def interactive_figures(study, out_dir: Path, colors: dict[str, str], max_points
             fig.update_yaxes(title_text=_state_title(n), title_font=dict(size=10), row=row, col=1)
         fig.update_xaxes(title_text="time (s)", row=len(names), col=1)
         fig.update_layout(title="controller states", height=140 + 170 * len(names), margin=dict(l=90, r=20, t=50, b=50))
-        out.append(("controller states", fig.to_html(div_id=f"fig-{study.key}-states", **cfg)))
+        out.append(("controller states", f"fig-{study.key}-states", fig))
     return out
 
 

@@ -79,8 +79,9 @@ class StudyRobustness:
     """The robustness campaign of one study.
 
     `randomness` says what the seeds draw; a `deterministic` study (no random input)
-    runs one seed per choice and takes its bundled-reading run from the main
-    reproduction. `quick_duration` (s) shortens every run under ``--quick``; it is
+    runs one seed per choice. With one seed per choice (deterministic, or
+    ``quick_runs = 1`` under --quick, or ``--runs 1``) the bundled reading is the main
+    reproduction's run, not simulated again. `quick_duration` (s) shortens every run under ``--quick``; it is
     after every fault onset and event of the study's scenarios. `headline` is the
     paper's main claim in words, for the report's summary.
     """
@@ -108,7 +109,7 @@ ROBUSTNESS: dict[str, StudyRobustness] = {
             study="000",
             headline="the fault degrades tracking but the path is kept, and the velocity estimate settles in about 3 s",
             randomness="the current's Gauss–Markov noise",
-            runs=16, quick_runs=4, seed=1000, quick_duration=30.0,
+            runs=16, quick_runs=3, seed=1000, quick_duration=30.0,
             choices=(
                 Choice("current noise: continuous", "the current model's noise reading is not stated: per control step "
                        "(bundled) or a continuous-time white noise", set={"environment.current.noise": "continuous"}),
@@ -118,7 +119,7 @@ ROBUSTNESS: dict[str, StudyRobustness] = {
             study="001",
             headline="the adaptive SMO estimates velocity best early on, the high-gain observer worst, with the least chattering",
             randomness="the current's Gauss–Markov noise",
-            runs=8, quick_runs=3, seed=1001, quick_duration=25.0,
+            runs=6, quick_runs=1, seed=1001, quick_duration=22.0,
             choices=(
                 Choice("HGO ε_h = 1", "the high-gain observer's ε_h is not given: 0.05 (bundled, 'high gain') or 1 "
                        "(L1, L2 read as the final gains)", set={"observer.eps_h": 1.0}, methods=("HGO",)),
@@ -128,7 +129,7 @@ ROBUSTNESS: dict[str, StudyRobustness] = {
             study="002",
             headline="the adaptive reaching law beats the exponential one in every error, convergence and consumption cell, with and without faults",
             randomness="sensor noise (DVL, gyro) and the current's Gauss–Markov noise",
-            runs=16, quick_runs=4, seed=1002, quick_duration=60.0,
+            runs=16, quick_runs=3, seed=1002, quick_duration=55.0,
             choices=(
                 Choice("σ4 = σ5 = 1e6", "the exponent sign of σ4 = σ5 = 10^±6 is lost: 1e-6 (bundled) or 1e6",
                        set={"controller.sigma4": 1e6, "controller.sigma5": 1e6}),
@@ -140,7 +141,7 @@ ROBUSTNESS: dict[str, StudyRobustness] = {
             study="003",
             headline="MIMO-ESO ISMC has a smaller RMS error than PD in every DOF",
             randomness="position and attitude sensor noise",
-            runs=16, quick_runs=4, seed=1003, quick_duration=95.0,
+            runs=16, quick_runs=3, seed=1003, quick_duration=95.0,
             choices=(
                 Choice("K_p,ψ = 0.6", "Table I's K_p,ψ = 0.06 (bundled) gives a lightly damped yaw surface (ζ ≈ 0.1); "
                        "0.6 (ζ ≈ 1.06) may be what was meant",
@@ -151,7 +152,7 @@ ROBUSTNESS: dict[str, StudyRobustness] = {
             study="004",
             headline="FTFTARSMC is best overall (the paper's Table 3 is compared cell by cell)",
             randomness="nothing (noise-free sensors, deterministic environment): one run per choice",
-            runs=1, quick_runs=1, seed=1004, quick_duration=20.0, deterministic=True,
+            runs=1, quick_runs=1, seed=1004, quick_duration=17.0, deterministic=True,
             choices=(
                 Choice("limits [1200, 1000, 1000, 150, 600, 600]", "the mapping of the three thruster limits to six "
                        "DOF limits is not given: one thruster per DOF (bundled [600, 500, 500, 150, 150, 150]) or two",
@@ -295,8 +296,8 @@ def plan_campaigns(study, rob: StudyRobustness, out_dir: Path, *, quick: bool, r
     """Write the campaign files of a study's robustness and return them with the simulations to run.
 
     `scenario_text(name)` gives a method's scenario YAML (already shortened under
-    --quick). A deterministic study's bundled reading is not planned (it is the main
-    run). Tasks whose method scenario and seeds are identical are planned once.
+    --quick). With one seed per choice the bundled reading is not planned (it is the
+    main run). Tasks whose method scenario and seeds are identical are planned once.
     """
     import yaml
 
@@ -314,7 +315,7 @@ def plan_campaigns(study, rob: StudyRobustness, out_dir: Path, *, quick: bool, r
     assert BUNDLED not in known
     for case in study.cases:
         for choice in (None,) + tuple(rob.choices):
-            if choice is None and rob.deterministic:
+            if choice is None and n == 1:
                 continue
             label = BUNDLED if choice is None else choice.label
             folder = root / _slug(case.label) / _slug(label)
@@ -443,13 +444,14 @@ def robustness_tables(out_dir: Path, studies, metrics: dict[str, dict]) -> dict:
             continue
         cells = []
         labels = [BUNDLED] + [c.label for c in rob.choices]
+        single = all(df["run"].nunique() == 1 for df in stored.values())
         n_runs = {}
         for case in st.cases:
             frames = {}
             for label in labels:
                 df = stored.get((case.label, label))
-                if df is None and label == BUNDLED and rob.deterministic:
-                    df = main_rows(metrics, case)
+                if df is None and label == BUNDLED and single:
+                    df = main_rows(metrics, case)  # one seed per choice: the main run is the bundled reading
                 if df is not None and not df.empty:
                     frames[label] = df
                     n_runs[label] = int(df["run"].nunique())

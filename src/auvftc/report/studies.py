@@ -94,11 +94,12 @@ def ordering_verdict(ours: dict[str, float], row: Row, *, nonfinite: str = "skip
     order); with a claimed `order`, our values must be increasing along it; with a
     `bound`, the proposed (single) value must not exceed it. Missing and non-finite
     values are left out (``nonfinite="skip"``) or count as the worst, +∞, which is
-    not better than another +∞ (``nonfinite="worst"``; 'n/a' when every value is).
+    not better than another +∞ and exceeds any bound (``nonfinite="worst"``; 'n/a'
+    when every value of an ordering is +∞).
     """
     if nonfinite == "worst":
         vals = {m: (v if v is not None and math.isfinite(v) else math.inf) for m, v in ours.items()}
-        if not vals or all(v == math.inf for v in vals.values()):
+        if not vals or (row.bound is None and all(v == math.inf for v in vals.values())):
             return "n/a"
     elif nonfinite == "skip":
         vals = {m: v for m, v in ours.items() if v is not None and math.isfinite(v)}
