@@ -83,6 +83,10 @@ _PROBE = """
       if(!t && !ax.matches) missing.push(f.id+'.'+k);
     }
   }
+  // numbers must not wrap mid-token: every cell holding a number (not a label) keeps to one line
+  const wrapping=[...document.querySelectorAll('td')].filter(td=>/[0-9]/.test(td.textContent)
+      && !td.classList.contains('label') && getComputedStyle(td).whiteSpace!=='nowrap').length;
+  if(wrapping) missing.push('wrapping-cells:'+wrapping);
   const s=document.getElementById('summary');
   const rows=s?s.querySelectorAll('tbody tr').length:0;
   document.title='FIGS='+figs.length+';ERRS='+window.__errs.length+';NOTITLE='+missing.join(',')+';SUMMARY='+rows+';'+window.__errs.join('|');
@@ -103,7 +107,7 @@ def test_report_renders_in_headless_chromium_with_titled_axes_and_a_summary(tmp_
     cmd = [
         "chromium", "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
         "--disable-component-update", "--no-first-run", f"--user-data-dir={tmp_path / 'chrome'}",
-        "--virtual-time-budget=5000", "--dump-dom", probe.as_uri(),
+        "--window-size=420,900", "--virtual-time-budget=5000", "--dump-dom", probe.as_uri(),
     ]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr[-2000:]
@@ -111,7 +115,7 @@ def test_report_renders_in_headless_chromium_with_titled_axes_and_a_summary(tmp_
     assert m, proc.stdout[:500]
     assert int(m.group(2)) == 0, m.group(5)
     assert int(m.group(1)) >= 3  # path, errors, thruster load (+ states)
-    assert m.group(3) == "", f"axes without a title: {m.group(3)}"
+    assert m.group(3) == "", f"axes without a title, or number cells that wrap: {m.group(3)}"
     assert int(m.group(4)) == 1  # one summary row per study
 
 

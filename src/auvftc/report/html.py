@@ -139,7 +139,8 @@ body{font-family:system-ui,sans-serif;margin:1.5em auto;max-width:1250px;padding
 table{border-collapse:collapse;margin:0.5em 0 1.2em;font-size:13px}
 th,td{border:1px solid #ccc;padding:3px 7px;text-align:right;vertical-align:top}
 th{background:#f3f3f3}
-td.num,th{white-space:nowrap}
+td{white-space:nowrap}th{white-space:normal}
+td.label{white-space:normal}
 td.label,th:first-child,td:first-child{text-align:left;min-width:12em}
 td.ok{background:#d8f5d0}td.bad{background:#f9d3d0}td.mid{background:#fcefc7}td.na{color:#888}
 .scroll{overflow-x:auto;max-width:100%}

@@ -281,10 +281,10 @@ def run_studies(
         j.args = (j.study, j.name, t, str(out_dir), "tuned" if j.kind == "tuned" else "", j.extra["stem"])
         j.label = j.name if j.kind == "main" else f"{j.extra['stem']} (tuned gains)"
     plans = []
-    if robustness:
-        import shutil
+    import shutil
 
-        shutil.rmtree(out_dir / "robustness", ignore_errors=True)  # never mix campaigns of different settings
+    shutil.rmtree(out_dir / "robustness", ignore_errors=True)  # never report campaigns of other settings or code
+    if robustness:
         for st in studies:
             rob = ROBUSTNESS.get(st.key)
             if rob is None:
