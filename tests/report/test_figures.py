@@ -1,7 +1,6 @@
 """Report figures: titled axes with units, equal-aspect paths, one colour per method, readable thruster load."""
 
 import numpy as np
-import pytest
 
 from auvftc.report import figures as fg
 from auvftc.report import reproduce as rp

@@ -74,7 +74,7 @@ def test_every_choice_applies_to_the_bundled_scenarios(tmp_path):
     for key, rob in rb.ROBUSTNESS.items():
         st = STUDIES[key]
         for quick in (False, True):
-            def text(name):
+            def text(name, rob=rob, quick=quick):
                 t = load_scenario(name).text
                 return rb.quick_scenario_text(t, rob.quick_duration) if quick else t
 

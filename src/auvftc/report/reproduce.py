@@ -22,9 +22,9 @@ from __future__ import annotations
 import json
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
 
 from .studies import STUDIES, Study, ordering_verdict, run_key
 
@@ -306,7 +306,7 @@ def run_studies(
             bad = int((df["status"] != "ok").sum())
             status = "ok" if bad == 0 else f"{bad} of {len(df)} diverged"
             robust_rows[job.name] = df
-            prov["robustness_tasks"][job.name] = {"label": job.label, "runs": int(len(df)), "wall_time_s": wall,
+            prov["robustness_tasks"][job.name] = {"label": job.label, "runs": len(df), "wall_time_s": wall,
                                                   "diverged": bad}
             info = SimpleNamespace(status=status, reason="", wall_time=wall)
         else:

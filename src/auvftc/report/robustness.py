@@ -307,12 +307,12 @@ def plan_campaigns(study, rob: StudyRobustness, out_dir: Path, *, quick: bool, r
     root = Path(out_dir) / "robustness" / study.key
     plans: list[CampaignPlan] = []
     tasks: dict[str, Task] = {}
-    known = {c.label for c in rob.choices}
     for c in rob.choices:
+        if c.label == BUNDLED:
+            raise ValueError(f"robustness of study {study.key}: a choice cannot be labelled {BUNDLED!r}")
         for m in c.methods or ():
             if not any(m in case.methods for case in study.cases):
                 raise ValueError(f"robustness of study {study.key}: choice {c.label!r} names no method {m!r}")
-    assert BUNDLED not in known
     for case in study.cases:
         for choice in (None,) + tuple(rob.choices):
             if choice is None and n == 1:
