@@ -315,21 +315,47 @@ def reproduce(
 
 
 @app.command()
-def report(result_dir: Path = typer.Argument(..., help="a folder written by `auvftc reproduce`")):
+def report(
+    result_dir: Path = typer.Argument(..., help="a folder written by `auvftc reproduce`"),
+    compare: Optional[Path] = typer.Option(None, "--compare", help="an older reproduce folder: list the cells whose verdict changed"),
+    markdown: Optional[Path] = typer.Option(None, "--markdown", help="also write the tables as Markdown to this file"),
+):
     """Rebuild tables, robustness fractions, figures and the HTML report from saved results, without simulating."""
     import json
 
-    from .report.reproduce import load_table_info, load_tables, write_outputs
+    from rich.markup import escape as esc
+
+    from .report.reproduce import load_table_info, load_tables, markdown_tables, verdict_changes, write_outputs
 
     tables = result_dir / "tables.json"
     if not tables.exists():
         _fail(f"{result_dir}: no tables.json here; run `auvftc reproduce --out {result_dir}` first")
+    if compare is not None and not (compare / "tables.json").exists():
+        _fail(f"--compare {compare}: no tables.json here (not a folder written by `auvftc reproduce`)")
     keys = json.loads(tables.read_text())["studies"]
     write_outputs(result_dir, keys)
     rob_path = result_dir / "robustness.json"
     rob = json.loads(rob_path.read_text()) if rob_path.exists() else {}
-    print_study_tables(load_tables(result_dir), keys, load_table_info(result_dir), rob)
-    console.print(f"report: {result_dir / 'report.html'}")
+    rows, info = load_tables(result_dir), load_table_info(result_dir)
+    print_study_tables(rows, keys, info, rob)
+    if markdown is not None:
+        markdown.write_text(markdown_tables(rows, keys, bool(info.get("quick"))))
+        console.print(f"markdown tables: {markdown}", highlight=False, markup=False)
+    if compare is not None:
+        changes = verdict_changes(load_tables(compare), rows)
+        (result_dir / "verdict_changes.json").write_text(json.dumps({"against": str(compare), "changes": changes}, indent=1))
+        table = Table(title=esc(f"cells whose verdict changed against {compare} ({len(changes)})"), title_justify="left")
+        for col in ("study", "case", "metric", "old", "new", "old values", "new values"):
+            table.add_column(col)
+
+        def vals(v):
+            return "—" if v is None else ", ".join(f"{m} {_fmt(x) if x is not None else '—'}" for m, x in v.items())
+
+        for c in changes:
+            table.add_row(*(esc(str(x)) for x in (c["study"], c["case"], c["label"], c["old"], c["new"],
+                                                   vals(c["old_values"]), vals(c["new_values"]))))
+        console.print(table)
+    console.print(f"report: {result_dir / 'report.html'}", highlight=False, markup=False)
 
 
 campaign_app = typer.Typer(no_args_is_help=True, help="Monte Carlo campaigns: run (local or Dask), resume, summarize.")

@@ -211,3 +211,29 @@ def test_cli_quick_reproduce_logs_every_finished_simulation(tmp_path, fake_study
     bad = CliRunner().invoke(app, ["reproduce", "zz", "--runs", "0", "--out", str(tmp_path / "b")])
     assert bad.exit_code == 2 and "--runs" in bad.output and "Traceback" not in bad.output
     assert not (tmp_path / "b").exists()
+
+
+def test_verdict_changes_and_markdown_between_two_reproductions(tmp_path, fake_study, monkeypatch):
+    from typer.testing import CliRunner
+
+    from auvftc.cli import app
+    from conftest import write_scenario
+
+    rp.run_studies(["zz"], tmp_path / "old", robustness=False)
+    # the "new" code makes the stiff method soft: its RMS verdict changes, the claim-free energy row too
+    write_scenario(tmp_path, "stiff", 5.0)
+    rp.run_studies(["zz"], tmp_path / "new", robustness=False)
+    changes = rp.verdict_changes(rp.load_tables(tmp_path / "old"), rp.load_tables(tmp_path / "new"))
+    rms = next(c for c in changes if c["key"] == "rms_x")
+    assert (rms["old"], rms["new"]) == ("yes", "no") and rms["new_values"]["stiff"] > rms["old_values"]["stiff"]
+    assert rp.verdict_changes(rp.load_tables(tmp_path / "old"), rp.load_tables(tmp_path / "old")) == []
+    md = tmp_path / "tables.md"
+    res = CliRunner().invoke(app, ["report", str(tmp_path / "new"), "--compare", str(tmp_path / "old"), "--markdown", str(md)])
+    assert res.exit_code == 0, res.output
+    saved = json.loads((tmp_path / "new" / "verdict_changes.json").read_text())["changes"]
+    assert saved == json.loads(json.dumps(changes))
+    text = md.read_text()
+    assert "| metric | stiff ours | stiff paper | soft ours | soft paper | order ok? |" in text
+    assert "| RMS X (m) |" in text and "| no |" in text
+    bad = CliRunner().invoke(app, ["report", str(tmp_path / "new"), "--compare", str(tmp_path / "nowhere")])
+    assert bad.exit_code == 2 and "--compare" in bad.output

@@ -29,7 +29,7 @@ from pathlib import Path
 from .studies import STUDIES, Study, ordering_verdict, run_key
 
 __all__ = ["run_studies", "build_tables", "TableRow", "load_tables", "write_outputs", "tuned_scenario",
-           "tuned_for", "provenance_info"]
+           "tuned_for", "provenance_info", "verdict_changes", "markdown_tables"]
 
 TUNED_PREFIX = "tuned/"
 
@@ -120,6 +120,56 @@ def load_table_info(out_dir: Path) -> dict:
     data = json.loads((Path(out_dir) / "tables.json").read_text())
     data.pop("rows", None)
     return data
+
+
+def verdict_changes(old: list[TableRow], new: list[TableRow]) -> list[dict]:
+    """Cells whose ordering verdict differs between two reproductions (e.g. before and after a model change).
+
+    Cells are matched by (study, case, metric key); a cell present in only one of the two
+    is listed with verdict None on the other side. Each entry has both verdicts and
+    both sets of values.
+    """
+    def index(rows):
+        return {(r.study, r.case, r.key): r for r in rows}
+
+    a, b = index(old), index(new)
+    out = []
+    for k in list(a) + [k for k in b if k not in a]:
+        ra, rb = a.get(k), b.get(k)
+        va, vb = (ra.verdict if ra else None), (rb.verdict if rb else None)
+        if va != vb:
+            r = rb or ra
+            out.append({"study": k[0], "case": k[1], "key": k[2], "label": r.label, "old": va, "new": vb,
+                        "old_values": ra.ours if ra else None, "new_values": rb.ours if rb else None})
+    return out
+
+
+def markdown_tables(rows: list[TableRow], keys: list[str], quick: bool = False) -> str:
+    """Every study's tables as Markdown (ours beside the paper, verdict; tuned when present)."""
+    from .html import fmt
+
+    lines = []
+    for key in keys:
+        st = STUDIES[key]
+        for case in st.cases:
+            crow = [r for r in rows if r.study == key and r.case == case.label]
+            tuned = any(r.tuned is not None for r in crow)
+            head = ["metric"]
+            for m in case.methods:
+                head += [f"{m} ours", f"{m} paper"] + ([f"{m} tuned"] if tuned else [])
+            head += ["order ok?"] + (["tuned order ok?"] if tuned else [])
+            lines += [f"**Study {key} — {case.label}**" + (" (quick: shortened runs, not the papers' settings)" if quick else ""),
+                      "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+            for r in crow:
+                cells = [r.label]
+                for m in case.methods:
+                    cells += [fmt(r.ours.get(m)), fmt(r.paper.get(m)) if m in r.paper else ""]
+                    if tuned:
+                        cells.append(fmt((r.tuned or {}).get(m)))
+                cells += [r.verdict] + ([r.tuned_verdict] if tuned else [])
+                lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+            lines.append("")
+    return "\n".join(lines)
 
 
 def _run_one(sk: str, name: str, text: str, out_dir: str, subdir: str = "", stem: str | None = None) -> tuple[str, dict, dict]:
