@@ -24,6 +24,8 @@ def test_one_colour_per_method_across_studies():
     colors = fg.method_colors(list(STUDIES.values()))
     assert len(set(colors.values())) == len(colors) or len(colors) > len(fg.PALETTE)
     assert set(colors) >= {m for st in STUDIES.values() for c in st.cases for m in c.methods}
+    # a method keeps its colour whichever studies a report (or a static figure) shows
+    assert fg.method_colors([STUDIES["003"]]) == fg.method_colors() == colors
 
 
 def test_every_interactive_figure_has_axis_titles_and_the_path_equal_aspect(tmp_path, fake_study):

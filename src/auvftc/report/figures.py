@@ -83,10 +83,16 @@ def load_runs(study, out_dir: Path) -> dict:
     return {r.label: r.ds for r in load_run_list(study, out_dir)}
 
 
-def method_colors(studies) -> dict[str, str]:
-    """One colour per method label over all the given studies (first appearance order)."""
+def method_colors(studies=()) -> dict[str, str]:
+    """One colour per method label: over every bundled study, then the given ones (first appearance order).
+
+    The bundled studies come first so a method keeps its colour whichever studies a
+    report shows.
+    """
+    from .studies import STUDIES
+
     out: dict[str, str] = {}
-    for st in studies:
+    for st in list(STUDIES.values()) + list(studies):
         for case in st.cases:
             for m in case.methods:
                 if m not in out:
@@ -280,7 +286,7 @@ def study_figures(study, out_dir: Path, colors: dict[str, str] | None = None) ->
     runs = load_run_list(study, out_dir)
     if not runs:
         return []
-    colors = colors or method_colors([study])
+    colors = colors or method_colors([study])  # the same colours as the report's
     fig_dir = Path(out_dir) / "figures"
     fig_dir.mkdir(parents=True, exist_ok=True)
     paths: list[str] = []
