@@ -144,6 +144,19 @@ def test_quick_mode_shortens_runs_and_says_so(tmp_path, fake_study):
     # --runs overrides the seeds per campaign
     prov = rp.run_studies(["zz"], tmp_path / "r", quick=True, runs=1)
     rob = json.loads((tmp_path / "r" / "robustness.json").read_text())["zz"]
-    assert rob["runs"] == {rb.BUNDLED: 1, "stiff kp = 5": 1}  # bundled reading = the main run
+    assert rob["runs"] == {rb.BUNDLED: 1, "stiff kp = 5": 1} and len(prov["robustness_tasks"]) == 3
     with pytest.raises(ValueError, match="--runs"):
         rp.run_studies(["zz"], tmp_path / "bad", runs=0)
+
+
+def test_deterministic_study_takes_its_bundled_reading_from_the_main_run(tmp_path, fake_study, monkeypatch):
+    import dataclasses
+
+    det = dataclasses.replace(rb.ROBUSTNESS["zz"], deterministic=True, runs=5)
+    monkeypatch.setitem(rb.ROBUSTNESS, "zz", det)
+    prov = rp.run_studies(["zz"], tmp_path / "d")
+    rob = json.loads((tmp_path / "d" / "robustness.json").read_text())["zz"]
+    assert rob["runs"] == {rb.BUNDLED: 1, "stiff kp = 5": 1}  # one run per choice, whatever `runs` says
+    assert len(prov["robustness_tasks"]) == 2  # the choice's campaign only: both methods, one run each
+    cell = next(c for c in rob["cells"] if c["key"] == "rms_x")
+    assert cell["choices"][rb.BUNDLED]["k"] == 1 and cell["choices"]["stiff kp = 5"]["k"] == 0

@@ -79,9 +79,9 @@ class StudyRobustness:
     """The robustness campaign of one study.
 
     `randomness` says what the seeds draw; a `deterministic` study (no random input)
-    runs one seed per choice. With one seed per choice (deterministic, or
-    ``quick_runs = 1`` under --quick, or ``--runs 1``) the bundled reading is the main
-    reproduction's run, not simulated again. `quick_duration` (s) shortens every run under ``--quick``; it is
+    runs one seed per choice, and its bundled reading is the main reproduction's run
+    (not simulated again). Otherwise every choice, the bundled reading included, is
+    a campaign on the same seeds, so that runs are paired across methods and choices. `quick_duration` (s) shortens every run under ``--quick``; it is
     after every fault onset and event of the study's scenarios. `headline` is the
     paper's main claim in words, for the report's summary.
     """
@@ -119,7 +119,7 @@ ROBUSTNESS: dict[str, StudyRobustness] = {
             study="001",
             headline="the adaptive SMO estimates velocity best early on, the high-gain observer worst, with the least chattering",
             randomness="the current's Gauss–Markov noise",
-            runs=6, quick_runs=1, seed=1001, quick_duration=22.0,
+            runs=6, quick_runs=2, seed=1001, quick_duration=22.0,
             choices=(
                 Choice("HGO ε_h = 1", "the high-gain observer's ε_h is not given: 0.05 (bundled, 'high gain') or 1 "
                        "(L1, L2 read as the final gains)", set={"observer.eps_h": 1.0}, methods=("HGO",)),
@@ -296,8 +296,8 @@ def plan_campaigns(study, rob: StudyRobustness, out_dir: Path, *, quick: bool, r
     """Write the campaign files of a study's robustness and return them with the simulations to run.
 
     `scenario_text(name)` gives a method's scenario YAML (already shortened under
-    --quick). With one seed per choice the bundled reading is not planned (it is the
-    main run). Tasks whose method scenario and seeds are identical are planned once.
+    --quick). A deterministic study's bundled reading is not planned (it is the main
+    run). Tasks whose method scenario and seeds are identical are planned once.
     """
     import yaml
 
@@ -315,7 +315,7 @@ def plan_campaigns(study, rob: StudyRobustness, out_dir: Path, *, quick: bool, r
                 raise ValueError(f"robustness of study {study.key}: choice {c.label!r} names no method {m!r}")
     for case in study.cases:
         for choice in (None,) + tuple(rob.choices):
-            if choice is None and n == 1:
+            if choice is None and rob.deterministic:
                 continue
             label = BUNDLED if choice is None else choice.label
             folder = root / _slug(case.label) / _slug(label)
@@ -444,14 +444,13 @@ def robustness_tables(out_dir: Path, studies, metrics: dict[str, dict]) -> dict:
             continue
         cells = []
         labels = [BUNDLED] + [c.label for c in rob.choices]
-        single = all(df["run"].nunique() == 1 for df in stored.values())
         n_runs = {}
         for case in st.cases:
             frames = {}
             for label in labels:
                 df = stored.get((case.label, label))
-                if df is None and label == BUNDLED and single:
-                    df = main_rows(metrics, case)  # one seed per choice: the main run is the bundled reading
+                if df is None and label == BUNDLED and rob.deterministic:
+                    df = main_rows(metrics, case)  # no random input: the main run is the bundled reading
                 if df is not None and not df.empty:
                     frames[label] = df
                     n_runs[label] = int(df["run"].nunique())
