@@ -37,7 +37,6 @@ def fmt(v) -> str:
     return f"{x:.3e}"
 
 
-_fmt = fmt
 e = html.escape
 
 
@@ -166,6 +165,7 @@ def write_report(out_dir: Path, studies, rows, figures: dict[str, list[str]], *,
     robustness = robustness or {}
     tuned = tuned or {}
     colors = method_colors(studies)
+    quick_tag = e(" [quick: shortened runs, not the papers' settings]") if quick else ""
     parts = [
         "<!DOCTYPE html><html><head><meta charset='utf-8'><meta name='viewport' content='width=device-width'>"
         "<title>auvftc reproduction report</title>",
@@ -219,7 +219,7 @@ def write_report(out_dir: Path, studies, rows, figures: dict[str, list[str]], *,
         with_tuned = bool(tinfo.get("bundled"))
         parts.append(f"<section class='study' id='study-{e(st.key)}'><h2>Study {e(st.key)}: {e(st.title)}</h2>")
         parts.append("<p><b>Reconstructions:</b></p><ul>" + "".join(f"<li>{e(r)}</li>" for r in st.reconstructions) + "</ul>")
-        parts.append(f"<h3 id='tables-{e(st.key)}'>Tables{' [quick: not the papers settings]' if quick else ''}</h3>")
+        parts.append(f"<h3 id='tables-{e(st.key)}'>Tables{quick_tag}</h3>")
         if not with_tuned:
             miss = tinfo.get("missing") or []
             parts.append("<p class='note'>No tuned gains are bundled for this study"
