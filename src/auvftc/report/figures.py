@@ -168,13 +168,13 @@ def _state_title(name: str) -> str:
 
 
 # --------------------------------------------------------------------------- interactive (plotly)
-def interactive_figures(study, out_dir: Path, colors: dict[str, str], max_points: int = 2000) -> list[tuple[str, str]]:
+def interactive_figures(study, out_dir: Path, colors: dict[str, str], max_points: int = 1200) -> list[tuple[str, str]]:
     """(title, HTML div) of every interactive figure of a study (plotly.js is not included)."""
     cfg = dict(full_html=False, include_plotlyjs=False, config={"responsive": True})
     return [(title, fig.to_html(div_id=div_id, **cfg)) for title, div_id, fig in figure_objects(study, out_dir, colors, max_points)]
 
 
-def figure_objects(study, out_dir: Path, colors: dict[str, str], max_points: int = 2000) -> list[tuple[str, str, object]]:
+def figure_objects(study, out_dir: Path, colors: dict[str, str], max_points: int = 1200) -> list[tuple[str, str, object]]:
     """(title, element id, plotly Figure) of every interactive figure of a study."""
     import plotly.graph_objects as go
     from plotly.subplots import make_subplots
@@ -261,8 +261,10 @@ def figure_objects(study, out_dir: Path, colors: dict[str, str], max_points: int
                 v = f"diag_{n}"
                 if v not in r.ds:
                     continue
-                a = r.ds[v].values.reshape(r.ds[v].shape[0], -1)[::stride]
-                t = r.ds["time"].values[::stride]
+                # many-component states (e.g. 5 × 6 adaptive bounds) at a coarser step: the page stays light
+                st_stride = stride * max(1, int(np.ceil(np.prod(r.ds[v].shape[1:]) / 6)))
+                a = r.ds[v].values.reshape(r.ds[v].shape[0], -1)[::st_stride]
+                t = r.ds["time"].values[::st_stride]
                 for k in range(a.shape[1]):
                     fig.add_trace(go.Scatter(x=t, y=a[:, k], name=r.label, legendgroup=r.label,
                                              showlegend=r.label not in shown, line=dict(**style(r), width=1),
