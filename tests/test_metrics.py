@@ -283,28 +283,126 @@ def test_t_start():
 
 
 # --------------------------------------------------------------------------
-# angles
+# integration rule and averaging (per-paper definitions)
 # --------------------------------------------------------------------------
 
 
-def test_angle_error_wrapping():
-    d = np.deg2rad
-    err = M.angle_error(d(179.0), d(-179.0))
-    np.testing.assert_allclose(err, d(-2.0), atol=1e-12)
-    np.testing.assert_allclose(abs(M.angle_error(d(-179.0), d(179.0))), d(2.0), atol=1e-12)
-    # range (-pi, pi]: both +pi and -pi map to +pi
-    assert M.angle_error(np.pi, 0.0) == np.pi
-    assert M.angle_error(-np.pi, 0.0) == np.pi
-    np.testing.assert_allclose(M.angle_error(3 * np.pi, 0.0), np.pi)
-    # small errors pass through unchanged; batch shapes broadcast
-    assert M.angle_error(0.3, 0.1 + 4 * np.pi) == pytest.approx(0.2)
-    rng = np.random.default_rng(4)
-    a, b = rng.uniform(-20, 20, (2, 5, 7))
-    w = M.angle_error(a, b)
-    assert w.shape == (5, 7)
-    assert np.all((w > -np.pi) & (w <= np.pi))
-    np.testing.assert_allclose(np.cos(w), np.cos(a - b), atol=1e-12)
-    np.testing.assert_allclose(np.sin(w), np.sin(a - b), atol=1e-12)
+def test_rectangle_rule_against_trapezoid_on_a_linear_error():
+    t = grid()
+    T, h = T_END, H
+    N = int(round(T / h))
+    e = col(t, np.full_like(t, 2.0))
+    # left rectangle of t: sum_{k<N} k h * h = h^2 N (N - 1) / 2 = T (T - h) / 2 (trapezoid: T^2/2)
+    np.testing.assert_allclose(M.iae(t, e, rule="rectangle"), [T * (T - h) / 2, 2.0 * T], rtol=1e-12)
+    np.testing.assert_allclose(M.iae(t, e), [T**2 / 2, 2.0 * T], rtol=1e-12)
+    # left rectangle of t^2 (ISE of e = t): h^3 (N-1) N (2N-1) / 6; ITAE of the constant 2: 2 T (T - h) / 2
+    sq = h**3 * (N - 1) * N * (2 * N - 1) / 6
+    np.testing.assert_allclose(M.ise(t, e, rule="rectangle")[0], sq, rtol=1e-12)
+    np.testing.assert_allclose(M.itae(t, e, rule="rectangle")[1], 2.0 * T * (T - h) / 2, rtol=1e-12)
+    # ITSE of e = t: left rectangle of t^3 = h^4 ((N-1) N / 2)^2
+    np.testing.assert_allclose(M.itse(t, e, rule="rectangle")[0], h**4 * ((N - 1) * N / 2) ** 2, rtol=1e-12)
+    # on a uniform grid, trapezoid - rectangle = h (g_b - g_a) / 2 (g = |t e| for ITAE of e = t: g_b = T^2)
+    np.testing.assert_allclose(M.itae(t, e)[0] - M.itae(t, e, rule="rectangle")[0], h * T**2 / 2, rtol=1e-9)
+
+
+def test_rectangle_rule_on_a_non_uniform_grid():
+    t = np.array([0.0, 1.0, 3.0])
+    g = col(np.array([1.0, 2.0, 5.0]))
+    # left rectangle: 1*1 + 2*2 = 5; trapezoid: (1+2)/2*1 + (2+5)/2*2 = 8.5
+    assert M.iae(t, g, rule="rectangle")[0] == pytest.approx(5.0)
+    assert M.iae(t, g)[0] == pytest.approx(8.5)
+    # energy sums the channels: sum of u^2 = 1, 4, 25 -> rectangle 1*1 + 4*2 = 9
+    assert M.control_energy(t, g, rule="rectangle") == pytest.approx(9.0)
+    # time mean by the rectangle rule: 5 / 3
+    assert M.mate(t, g, rule="rectangle")[0] == pytest.approx(5.0 / 3.0)
+    with pytest.raises(ValueError, match="^rule: must be 'trapezoid' or 'rectangle', got 'simpson'"):
+        M.itae(t, g, rule="simpson")
+
+
+def test_sample_rms_against_time_weighted_rms():
+    t = np.array([0.0, 1.0, 2.0, 3.0])
+    e = col(np.array([3.0, 0.0, 0.0, 4.0]))
+    # samples: sqrt((9 + 0 + 0 + 16) / 4) = 2.5
+    assert M.rms(t, e, weighting="samples")[0] == pytest.approx(2.5)
+    # time, trapezoid: integral of e^2 = 9/2 + 0 + 16/2 = 12.5 over 3 s
+    assert M.rms(t, e)[0] == pytest.approx(math.sqrt(12.5 / 3))
+    # time, rectangle: 9*1 + 0 + 0 = 9 over 3 s
+    assert M.rms(t, e, rule="rectangle")[0] == pytest.approx(math.sqrt(3.0))
+    # sample MATE: (3 + 4) / 4
+    assert M.mate(t, e, weighting="samples")[0] == pytest.approx(1.75)
+
+
+# --------------------------------------------------------------------------
+# convergence under noise: first entry, settling of the moving average
+# --------------------------------------------------------------------------
+
+
+def _alternating(t, a):
+    return a * np.where(np.arange(t.size) % 2 == 0, 1.0, -1.0)  # +a, -a, +a, ...
+
+
+def test_first_entry_time_known_answers():
+    t = grid(3.0)
+    step = np.where(t < 1.0 - H / 2, 0.5, 0.0)  # 0.5 until t = 0.99, 0 from t = 1.00
+    e = col(step + _alternating(t, 0.008), 1.0 - t)
+    tol = 0.015
+    # channel 0: |e| = 0.5 +- 0.008 before 1 s, 0.008 <= tol from 1 s; channel 1: |1 - t| <= 0.015 first at 0.99
+    np.testing.assert_allclose(M.first_entry_time(t, e, tol), [1.0, 0.99], atol=1e-12)
+    # channel 1 leaves the band again after 1.015 s: it never settles, but it entered
+    st = M.settling_time(t, e, tol)
+    assert st[0] == pytest.approx(1.0) and st[1] == np.inf
+    # all channels: the time by which every channel has entered once
+    assert M.first_entry_time(t, e, tol, all_channels=True) == pytest.approx(1.0)
+    # never inside -> inf; batched; the valid prefix bounds the search
+    never = col(np.full_like(t, 1.0))
+    assert M.first_entry_time(t, never, tol)[0] == np.inf
+    valid = t < 0.5
+    assert M.first_entry_time(t, e, tol, valid=valid, all_channels=True) == np.inf
+    b = M.first_entry_time(t, np.stack([e, e[::-1]]), tol, all_channels=True)
+    assert b.shape == (2,) and b[0] == pytest.approx(1.0)
+
+
+def test_moving_average_values():
+    t = grid(1.0)
+    x = col(t, _alternating(t, 1.0))
+    w = 0.105  # |t_j - t_k| <= 0.0525: 11 samples in the interior
+    avg = M.moving_average(t, x, w)
+    assert avg.shape == x.shape
+    k = 50
+    assert avg[k, 0] == pytest.approx(t[k])  # a centered average leaves a line unchanged (no lag)
+    assert avg[k, 1] == pytest.approx(-1.0 / 11)  # samples 45..55: five +1 (even) and six -1 (odd)
+    assert avg[0, 0] == pytest.approx(np.mean(t[:6]))  # truncated at the start: samples 0..5
+    # a window shorter than the step returns the signal
+    np.testing.assert_allclose(M.moving_average(t, x, 0.001), x)
+    # samples after the valid prefix never enter an average, and are NaN themselves
+    xn = x.copy()
+    xn[60:] = np.nan
+    valid = np.arange(t.size) < 60
+    avg_v = M.moving_average(t, xn, w, valid=valid)
+    assert np.isnan(avg_v[60:]).all()
+    assert avg_v[59, 0] == pytest.approx(np.mean(t[54:60]))  # window 54..64 truncated to 54..59
+    # non-uniform time: the window is in seconds
+    tn = np.array([0.0, 0.1, 0.15, 1.0])
+    np.testing.assert_allclose(M.moving_average(tn, col(np.array([1.0, 2.0, 3.0, 4.0])), 0.3)[:, 0], [2.0, 2.0, 2.0, 4.0])
+    for bad in (0.0, -1.0, np.nan, np.inf):
+        with pytest.raises(ValueError, match="^window: must be"):
+            M.moving_average(t, x, bad)
+
+
+def test_settling_of_the_moving_average_under_noise():
+    # a step converged at 1 s, plus noise of +-0.02, twice the band of 0.01
+    t = grid(3.0)
+    e = col(np.where(t < 1.0 - H / 2, 0.5, 0.0) + _alternating(t, 0.02))
+    tol = 0.01
+    # raw: never inside after 1 s (|e| = 0.02): no settling time, no first entry
+    assert M.settling_time(t, e, tol)[0] == np.inf
+    assert M.first_entry_time(t, e, tol)[0] == np.inf
+    # 11-sample centered average: noise +-0.02/11 (or 0 for an even count at the ends), inside;
+    # the step stays in the average until the window no longer reaches t < 1 s: k - 5 >= 100,
+    # t = 1.05 (the step time plus half the window, rounded to the sample)
+    avg = M.moving_average(t, e, 0.105)
+    assert M.settling_time(t, avg, tol)[0] == pytest.approx(1.05)
+    assert M.first_entry_time(t, avg, tol)[0] == pytest.approx(1.05)
 
 
 # --------------------------------------------------------------------------
@@ -321,7 +419,7 @@ def test_summarize_keys_and_values():
         f"{m}_{d}"
         for m in ("rms", "mate", "max_abs", "iae", "ise", "itae", "itse")
         for d in ("x", "psi")
-    ] + ["settling_x", "settling_psi", "settling_all", "energy", "chattering"]
+    ] + ["settling_x", "settling_psi", "settling_all", "first_entry_x", "first_entry_psi", "first_entry_all", "energy", "chattering"]
     assert list(s) == expected
     assert list(M.summarize(t, e, u, dofs_names=["x", "psi"])) == expected
     np.testing.assert_allclose(s["rms_x"], 0.5)
@@ -382,8 +480,9 @@ def test_value_errors():
 # --------------------------------------------------------------------------
 
 
+@pytest.mark.parametrize("rule,weighting", [("trapezoid", "time"), ("rectangle", "time"), ("rectangle", "samples"), ("trapezoid", "samples")])
 @pytest.mark.parametrize("t_start", [None, 0.0, 1.3])
-def test_compiled_summarize_equals_the_metric_functions(t_start):
+def test_compiled_summarize_equals_the_metric_functions(t_start, rule, weighting):
     rng = np.random.default_rng(7)
     t = np.cumsum(rng.uniform(0.01, 0.05, size=120))  # non-uniform grid
     e = rng.normal(scale=0.02, size=(4, 3, 120, 2)) * np.exp(-t)[:, None] * 5
@@ -397,10 +496,14 @@ def test_compiled_summarize_equals_the_metric_functions(t_start):
     valid[2, 0, 45] = True  # only the leading run of True counts
     e[3, 0, 100, 1] = np.nan  # a NaN inside the window: outside tol, and the peak is NaN
     tol = np.array([0.01, 0.02])
-    fast = M.summarize(t, e, u, dofs_names=["x", "psi"], t_start=t_start, tol=tol, valid=valid)
-    ref = M.summarize_reference(t, e, u, dofs_names=["x", "psi"], t_start=t_start, tol=tol, valid=valid)
+    u_cmd = 3.0 * u
+    kw = dict(dofs_names=["x", "psi"], t_start=t_start, tol=tol, valid=valid, u_cmd=u_cmd, rule=rule, weighting=weighting)
+    fast = M.summarize(t, e, u, **kw)
+    ref = M.summarize_reference(t, e, u, **kw)
+    assert "energy_commanded" in ref and "first_entry_all" in ref
+    np.testing.assert_allclose(ref["energy_commanded"], 9.0 * ref["energy"], rtol=1e-12)
     assert list(fast) == list(ref)
     for k in ref:
         assert fast[k].shape == ref[k].shape == (4, 3), k
         np.testing.assert_allclose(fast[k], ref[k], rtol=1e-12, atol=0, equal_nan=True, err_msg=k)
-    assert np.isinf(ref["settling_all"]).any() and np.isnan(ref["rms_x"]).any()  # the edge cases were exercised
+    assert np.isinf(ref["settling_all"]).any() and np.isnan(ref["iae_x"]).any()  # the edge cases were exercised

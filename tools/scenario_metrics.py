@@ -24,11 +24,11 @@ def _one(name: str):
     res = simulate(load_scenario(name))
     out = {}
     for k, v in res.metrics.items():
-        if isinstance(v, (str, bytes)):
-            out[k] = str(v)
+        a = np.asarray(v)
+        if a.dtype.kind in "USO":  # status strings (a 0-d array for one run)
+            out[k] = a.astype(str).tolist()
         else:
-            a = np.asarray(v, dtype=float)
-            out[k] = a.tolist()
+            out[k] = a.astype(float).tolist()
     out["_status"] = str(res.status)
     return name, out
 

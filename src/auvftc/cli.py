@@ -81,8 +81,9 @@ def comparison_table(title: str, runs: list[tuple[str, dict]]) -> Table:
     for label, _ in runs:
         table.add_column(label, justify="right")
     # the headline metrics; the integral ones (iae, ise, itae, itse) are in the saved JSON
-    skip = ("iae_", "ise_", "itae_", "itse_", "settling_")
-    keys = [k for k in runs[0][1] if k != "status" and (k == "settling_all" or not k.startswith(skip))]
+    skip = ("iae_", "ise_", "itae_", "itse_", "settling_", "first_entry_")
+    keep = ("settling_all", "settling_all_movavg", "first_entry_all", "first_entry_all_movavg")
+    keys = [k for k in runs[0][1] if k != "status" and (k in keep or not k.startswith(skip))]
     for k in keys:
         table.add_row(k, *[_fmt(m[k]) if k in m else "" for _, m in runs])
     table.add_row("status", *[str(m.get("status", "")) for _, m in runs])

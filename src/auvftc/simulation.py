@@ -298,8 +298,8 @@ def run_loop(
     `seed` with `numpy.random.SeedSequence`; a list gives one seed per run of the batch, and run i's
     streams then derive from seed i alone (the same as a single run with that seed). The controller only ever receives
     `Feedback` and the reference sample, never the plant, current or faults. With
-    ``record="metrics"`` only what the metrics read is logged: η, η_d, u_applied and the
-    estimates (with an observer also ν, u_cmd, τ and the environment, for the estimation
+    ``record="metrics"`` only what the metrics read is logged: η, η_d, u_cmd, u_applied and the
+    estimates (with an observer also ν, τ and the environment, for the estimation
     truth); the Result's other series (e.g. ``nu``, ``eta_dot_ref``) are None, and there are
     no controller diagnostics, measurements or fault flags. A campaign that keeps only
     metrics saves a (T, B, ...) array for each.
@@ -325,9 +325,9 @@ def run_loop(
     if record not in ("all", "metrics"):
         raise ValueError(f"record: must be 'all' or 'metrics', got {record!r}")
     full_record = record == "all"
-    # record="metrics": the tracking and effort metrics read η, η_d and u_applied; the estimation
-    # metrics also read what `_estimation_truth` needs (ν, u_cmd, τ and the environment)
-    keep = set(_CORE_LOGS) if full_record else {"eta", "eta_ref", "u_applied"} | ({"nu", "u_cmd", "tau"} if observer is not None else set())
+    # record="metrics": the tracking and effort metrics read η, η_d, u_cmd (commanded energy) and
+    # u_applied; the estimation metrics also read what `_estimation_truth` needs (ν, τ and the environment)
+    keep = set(_CORE_LOGS) if full_record else {"eta", "eta_ref", "u_cmd", "u_applied"} | ({"nu", "tau"} if observer is not None else set())
     logs = {
         name: np.full((T, B, width), np.nan)
         for name, width in (("eta", 6), ("nu", 6), ("eta_ref", 6), ("eta_dot_ref", 6), ("u_cmd", m), ("u_applied", m), ("tau", 6))
@@ -460,9 +460,9 @@ def run_loop(
             log_eta[k] = eta
             log_eta_ref[k] = ref.eta
             log_u_applied[k] = u_app
+            log_u_cmd[k] = u_cmd
             if log_nu is not None:
                 log_nu[k] = nu
-                log_u_cmd[k] = u_cmd
                 log_tau[k] = tau
             if log_eta_dot_ref is not None:
                 log_eta_dot_ref[k] = ref.eta_dot

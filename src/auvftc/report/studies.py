@@ -129,14 +129,27 @@ _T2 = {  # 002 Table 2 (note §13): MATE per DOF (m, rad), conv time (s), consum
 def _case002(case: str, suffix: str) -> Case:
     vals = {m: _T2[(case, m)] for m in ("proposed", "traditional")}
     rows = _per_dof("mate", "MATE", "m", {m: v[:6] for m, v in vals.items()})
+    conv = {m: v[6] for m, v in vals.items()}
     rows += (
-        Row("settling_all", "conv. time, all |e_i| ≤ 0.01 (s)", {m: v[6] for m, v in vals.items()}),
+        Row("settling_all", "conv. time as defined: all |e_i| ≤ 0.01 from T on (s)", conv,
+            note="never reached (∞) under the study's sensor noise: the true error keeps crossing ±0.01"),
+        Row("first_entry_all_movavg", "conv. time: every e_i, 1 s centered moving average, has entered ±0.01 (s)", conv,
+            note="measurable under noise; the moving average of the error also never stays within ±0.01 "
+            "(settling_all_movavg = ∞), so this dates the end of the initial transient"),
         Row(
-            "energy",
-            "consumption ∫Σu² dt (10⁹ N² s)",
+            "energy_commanded",
+            "consumption ∫Σu² dt, commanded thrust (10⁹ N² s)",
             {m: v[7] for m, v in vals.items()},
             scale=1e-9,
-            note="the paper's 4.46e9 exceeds ∫Σu²dt ≤ 6.5e8 N²s possible at ±900 N over 100 s; compare orderings only",
+            note="the paper's definition as its magnitude implies: 4.46e9 exceeds the ≤ 6.5e8 N²s that eight "
+            "±900 N thrusters can apply in 100 s, so it is computed from the commanded, unsaturated input",
+        ),
+        Row(
+            "energy",
+            "consumption ∫Σu² dt, applied thrust (10⁹ N² s)",
+            {m: v[7] for m, v in vals.items()},
+            scale=1e-9,
+            note="after saturation and faults; at most 6.5e8 N²s, so compare the ordering only",
         ),
     )
     return Case(case, {"proposed": f"s002_proposed_{suffix}", "traditional": f"s002_traditional_{suffix}"}, rows)
@@ -168,7 +181,7 @@ S003 = Study(
             {"PD": "s003_pd", "MIMO-ESO ISMC": "s003_ismc"},
             _per_dof(
                 "rms",
-                "RMS",
+                "sample RMS",
                 "m",
                 {"PD": [0.0438, 0.0539, 0.037, 5.92, 8.04, 5.48], "MIMO-ESO ISMC": [0.0209, 0.0294, 0.0143, 1.59, 2.52, 2.27]},
                 angles_deg=True,
@@ -179,6 +192,7 @@ S003 = Study(
         "M* read off C*; D* surge term completed; G* from W = B = 588.6 N, z_g = 0.05 m (note §1.5)",
         "PD baseline structure and gains not in the seed (note §4.1); disturbance pulse [10, 10, 0, 0, 0, 0] N at 87 s for 0.2 s",
         "true plant 1.1 × nominal on M, C, D; experiment-like noise σ = 2 mm, 0.4°; Table II is an experiment, absolute values not expected",
+        "RMS per channel as Table II defines it, sqrt(1/N Σ e(i)²) over the N control samples (metrics: mean = samples)",
     ),
 )
 
@@ -197,15 +211,16 @@ S004 = Study(
         Case(
             "actuator faults (Table 3)",
             {"FTFTARSMC": "s004_ftftarsmc", "CWA": "s004_cwa", "CWO": "s004_cwo"},
-            _per_dof("itae", "ITAE", "m s²", {m: v[0] for m, v in _T3.items()})
-            + _per_dof("itse", "ITASE", "m² s²", {m: v[1] for m, v in _T3.items()})
-            + _per_dof("ise", "IASE", "m² s", {m: v[2] for m, v in _T3.items()}),
+            _per_dof("itae", "ITAE (rectangle sum)", "m s²", {m: v[0] for m, v in _T3.items()})
+            + _per_dof("itse", "ITASE (rectangle sum)", "m² s²", {m: v[1] for m, v in _T3.items()})
+            + _per_dof("ise", "IASE (rectangle sum)", "m² s", {m: v[2] for m, v in _T3.items()}),
         ),
     ),
     reconstructions=(
         "vehicle: Fossen prolate-spheroid recipe for a 1.7 m × 0.2 m, 70 kg hull, C_dc = 0.5 (note §1.4)",
         "per-DOF limits [600, 500, 500, 150, 150, 150]; plume (R7); 38-point path and encircle (§5.3); T = 200 s, dt = 1 ms",
         "the paper's claim 'best overall' is not supported by its Table 3; verdicts compare cell by cell",
+        "ITAE, ITASE and IASE are left rectangle sums Σ g(t_k)·dt at dt = 1 ms over [0, 200 s] (metrics: integral_rule = rectangle)",
     ),
 )
 
@@ -231,7 +246,8 @@ S000 = Study(
                 Row("rms_x", "RMS X after the fault (m)", order=("no fault", "faulty"),
                     note="paper: tracking ability decreases with the fault but the path is kept"),
                 Row("rms_y", "RMS Y after the fault (m)", order=("no fault", "faulty")),
-                Row("energy", "control energy ∫Σu² dt (N² s)", note="no claim in the paper; measured for reference"),
+                Row("energy", "control energy ∫Σu² dt, applied thrust (N² s)", note="no claim in the paper; measured for reference"),
+                Row("energy_commanded", "control energy ∫Σu² dt, commanded thrust (N² s)", note="no claim in the paper; measured for reference"),
             ),
         ),
     ),
@@ -254,7 +270,8 @@ S001 = Study(
             (
                 Row("est_vel_rms_early", "velocity estimation RMS, first 5 s (m/s, rad/s)", order=("ASMO", "TSMO", "HGO"),
                     note="paper: ASMO best in the early stage, high-gain observer worst"),
-                Row("energy", "control energy ∫Σu² dt (N² s)", note="paper: HGO's large gain causes chattering"),
+                Row("energy", "control energy ∫Σu² dt, applied thrust (N² s)", note="paper: HGO's large gain causes chattering"),
+                Row("energy_commanded", "control energy ∫Σu² dt, commanded thrust (N² s)", note="paper: HGO's large gain causes chattering"),
                 Row("chattering", "control total variation per second (N/s)", order=("ASMO", "TSMO", "HGO"),
                     note="paper: the high-gain observer's large gain and the terminal SMO's sign term make the control chatter"),
             ),

@@ -102,15 +102,26 @@ class Built:
 def compute_metrics(res: Result, settings) -> dict[str, Any]:
     """Tracking, effort and (observer runs) estimation metrics on the valid span.
 
-    Tracking errors always use the true state, whatever the feedback mode. The
+    Tracking errors always use the true state, whatever the feedback mode. Energy is
+    computed from the applied thrust (``energy``) and from the commanded thrust
+    (``energy_commanded``), both with the scenario's `integral_rule`; RMS and MATE
+    average by its `mean`. With `smoothing_window`, ``settling_all_movavg`` and
+    ``first_entry_all_movavg`` judge the error's centered moving average over that
+    window (`metrics.moving_average`) against ±tol. The
     estimation errors compare the logged estimates with the logged truth
     (`simulation._estimation_truth`): η̇̂ − η̇, and the disturbance estimate against
     the true quantity of the observer's `disturbance_kind`.
     """
     names = [DOF_NAMES[i] for i in res.dofs]
+    e = res.tracking_error()
     out = _metrics.summarize(
-        res.t, res.tracking_error(), res.u_applied, dofs_names=names, t_start=settings.t_start, tol=settings.tol, valid=res.valid
+        res.t, e, res.u_applied, dofs_names=names, t_start=settings.t_start, tol=settings.tol, valid=res.valid,
+        u_cmd=res.u_cmd, rule=settings.integral_rule, weighting=settings.mean,
     )
+    if settings.smoothing_window is not None:
+        smooth = _metrics.moving_average(res.t, e, settings.smoothing_window, valid=res.valid)
+        out["settling_all_movavg"] = _metrics.settling_time(res.t, smooth, settings.tol, all_channels=True, valid=res.valid)
+        out["first_entry_all_movavg"] = _metrics.first_entry_time(res.t, smooth, settings.tol, all_channels=True, valid=res.valid)
     if "eta_dot" in res.estimates:
         kw = {"t_start": settings.estimation_t_start, "valid": res.valid}
         d = list(res.dofs)

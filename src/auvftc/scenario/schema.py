@@ -156,6 +156,16 @@ class ActuatorSpec(_Strict):
 class MetricsSpec(_Strict):
     """Tracking metrics over t ≥ t_start; settling to ±tol from t = 0.
 
+    Definitions (``metrics.py``): `integral_rule` is the rule of every integral and
+    time average — ``trapezoid`` (default) or ``rectangle``, the left rectangle sum at
+    the sampling step (004's ITAE/ITASE/IASE); `mean` is how RMS and MATE average —
+    ``time`` (default, over the window's duration) or ``samples`` (the plain sample
+    mean, 003's RMS). Energy is reported from the applied thrust (``energy``) and from
+    the commanded, unsaturated thrust (``energy_commanded``). With `smoothing_window`
+    (s), the error's centered moving average over that window is also judged:
+    ``settling_all_movavg`` (enters and stays in ±tol, all channels) and
+    ``first_entry_all_movavg`` (every channel has entered ±tol once).
+
     Estimation metrics (observer runs): RMS of the velocity / disturbance estimation
     error over t ≥ estimation_t_start, the RMS of ‖η̇̂ − η̇‖ over the first
     `estimation_early` seconds, and the time the velocity error enters and stays in
@@ -165,6 +175,9 @@ class MetricsSpec(_Strict):
 
     t_start: float = Field(default=0.0, ge=0)
     tol: float = Field(default=0.05, gt=0)
+    integral_rule: Literal["trapezoid", "rectangle"] = "trapezoid"
+    mean: Literal["time", "samples"] = "time"
+    smoothing_window: float | None = Field(default=None, gt=0)
     estimation_t_start: float = Field(default=0.0, ge=0)
     estimation_tol: float = Field(default=0.05, gt=0)
     estimation_early: float = Field(default=5.0, gt=0)

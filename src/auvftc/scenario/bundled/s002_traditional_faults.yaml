@@ -52,3 +52,6 @@ seed: 2
 metrics:
   t_start: 0.0
   tol: 0.01
+  # Table 2's convergence time (all |e_i| <= 0.01 from T on) is never reached under the sensor
+  # noise: also judge the error's centered 1 s moving average (settling_all_movavg, first_entry_all_movavg)
+  smoothing_window: 1.0

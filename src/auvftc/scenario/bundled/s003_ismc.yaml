@@ -32,4 +32,7 @@ environment:
   disturbances:
     - {type: pulse, force: [10.0, 10.0, 0.0, 0.0, 0.0, 0.0], start: 87.0, duration: 0.2}
 seed: 3
-metrics: {t_start: 0.0, tol: 0.05}
+metrics:
+  t_start: 0.0
+  tol: 0.05
+  mean: samples    # Table II: RMS = sqrt(1/N sum e(i)^2), the mean over the N samples, per channel

@@ -59,3 +59,4 @@ seed: 4   # no random component (noise-free sensors, deterministic environment)
 metrics:
   t_start: 0.0
   tol: 0.05
+  integral_rule: rectangle   # Table 3: ITAE, ITASE, IASE as rectangle sums at the step dt from t = 0
