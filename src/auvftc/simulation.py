@@ -186,13 +186,20 @@ class Result:
     def ok(self) -> bool:
         return bool(np.all(self.status == "ok"))
 
-    def tracking_error(self) -> np.ndarray:
-        """e = η − η_d on the active DOFs (..., T, n), angles wrapped to [−π, π)."""
+    def tracking_error(self, reference: np.ndarray | None = None) -> np.ndarray:
+        """e = η − η_d on the active DOFs (..., T, n), angles wrapped to [−π, π).
+
+        `reference` (..., T, n) on the active DOFs replaces η_d, e.g. the reference-model
+        output η_R a controller tracks (its ``eta_R`` diagnostic).
+        """
         from .rotations import wrap_angle
 
-        # computed in the logs' memory order (time first) and returned as a (..., T, n) view
-        e = np.moveaxis(self.eta, -2, 0) - np.moveaxis(self.eta_ref, -2, 0)
-        e = e[..., list(self.dofs)] if len(self.dofs) < 6 else e
+        if reference is not None:
+            e = np.moveaxis(self.eta[..., list(self.dofs)], -2, 0) - np.moveaxis(np.asarray(reference, dtype=float), -2, 0)
+        else:
+            # computed in the logs' memory order (time first) and returned as a (..., T, n) view
+            e = np.moveaxis(self.eta, -2, 0) - np.moveaxis(self.eta_ref, -2, 0)
+            e = e[..., list(self.dofs)] if len(self.dofs) < 6 else e
         ang = [i for i, d in enumerate(self.dofs) if d >= 3]
         if ang:
             e[..., ang] = wrap_angle(e[..., ang])
@@ -280,6 +287,7 @@ def run_loop(
     limits: DivergenceLimits = DivergenceLimits(),
     progress: Callable[[float], None] | None = None,
     record: str = "all",
+    keep_diagnostics: tuple[str, ...] = (),
 ) -> Result:
     """Simulate the closed loop for a batch of runs (eta0, nu0 of shape (B, 6) or (6,)).
 
@@ -301,7 +309,8 @@ def run_loop(
     ``record="metrics"`` only what the metrics read is logged: η, η_d, u_cmd, u_applied and the
     estimates (with an observer also ν, τ and the environment, for the estimation
     truth); the Result's other series (e.g. ``nu``, ``eta_dot_ref``) are None, and there are
-    no controller diagnostics, measurements or fault flags. A campaign that keeps only
+    no controller diagnostics (except those named in `keep_diagnostics`, e.g. the reference-model
+    output ``eta_R`` a metric reads), measurements or fault flags. A campaign that keeps only
     metrics saves a (T, B, ...) array for each.
     """
     single = np.ndim(eta0) == 1
@@ -468,7 +477,9 @@ def run_loop(
                 log_eta_dot_ref[k] = ref.eta_dot
             if actuators.faults and full_record:
                 logs["thruster_faults_active"][k] = actuators.active(t, B)
-            for name, val in (controller.diagnostics.items() if full_record else ()):
+            for name, val in controller.diagnostics.items():
+                if not (full_record or name in keep_diagnostics):
+                    continue
                 buf = diag_logs.get(name)
                 if buf is None:
                     shape = np.shape(val)[0 if single else 1 :]

@@ -55,3 +55,36 @@ def test_rectangle_rule_sample_mean_and_smoothing_are_applied():
     assert res.metrics["settling_all_movavg"] == M.settling_time(t, smooth, 0.05, all_channels=True)
     assert res.metrics["first_entry_all_movavg"] == M.first_entry_time(t, smooth, 0.05, all_channels=True)
     assert np.isfinite(res.metrics["settling_all_movavg"])
+
+
+def test_tracking_error_against_the_reference_model_needs_one():
+    from auvftc.scenario import ScenarioError
+
+    with pytest.raises(ScenarioError, match=r"t\.yaml:\d+: metrics\.tracking_error: controller 'pd' has no reference model"):
+        _run("metrics:\n  tracking_error: reference_model\n")
+
+
+def test_tracking_error_against_the_reference_model():
+    import yaml
+
+    from auvftc.rotations import wrap_angle
+    from auvftc.scenario import load_scenario
+    from auvftc.scenario.batch import build_batch
+
+    d = yaml.safe_load(load_scenario("s000_rnn_smo").text)
+    d["timing"]["duration"] = 2.0
+    d["actuators"]["faults"] = []
+    d["metrics"] = {"t_start": 0.0, "tol": 0.05, "tracking_error": "reference_model"}
+    sc = scenario_from_text(yaml.safe_dump(d), "s000.yaml")
+    res = simulate(sc)
+    eta_R = res.diagnostics["eta_R"]
+    e = res.eta[..., list(res.dofs)] - eta_R
+    e[..., 2] = wrap_angle(e[..., 2])
+    np.testing.assert_allclose(res.metrics["rms_x"], M.rms(res.t, e)[0], rtol=1e-12)
+    np.testing.assert_allclose(res.metrics["itae_psi"], M.itae(res.t, e)[2], rtol=1e-12)
+    # not the error against η_d (the reference model lags the figure-8)
+    assert res.metrics["rms_y"] < 0.5 * M.rms(res.t, res.tracking_error())[1]
+    # a campaign recording only the metrics still logs η_R and gets the same values
+    lean = build_batch([sc, sc]).run(record="metrics")
+    assert set(lean.diagnostics) == {"eta_R"}
+    np.testing.assert_allclose(np.asarray(lean.metrics["rms_x"]), res.metrics["rms_x"], rtol=1e-12)

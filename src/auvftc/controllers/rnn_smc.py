@@ -175,6 +175,8 @@ class _RNNSMC:
     """Shared machinery of the two controllers (see the module docstring)."""
 
     _law = None  # "000" | "001"
+    #: logs the reference it tracks, η_R (diagnostic ``eta_R``): metrics can measure e = η − η_R
+    has_reference_model = True
     #: the learning rates of a merged batch (scenario.batch) are (B,) arrays, one scalar rate per run
     batch_ranks = {"rates": 0}
 

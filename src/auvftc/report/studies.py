@@ -243,9 +243,12 @@ S000 = Study(
             "fault vs no fault",
             {"no fault": "s000_rnn_smo_nofault", "faulty": "s000_rnn_smo"},
             (
-                Row("rms_x", "RMS X after the fault (m)", order=("no fault", "faulty"),
-                    note="paper: tracking ability decreases with the fault but the path is kept"),
-                Row("rms_y", "RMS Y after the fault (m)", order=("no fault", "faulty")),
+                Row("rms_x", "RMS X of η − η_R after the fault (m)", order=("no fault", "faulty"),
+                    note="paper: tracking ability decreases with the fault but the path is kept; the error is the "
+                    "paper's e = η_R − η against the controller's reference model (against η_d the RMS is the "
+                    "reference model's lag, 0.373 m in X, identical with and without the fault)"),
+                Row("rms_y", "RMS Y of η − η_R after the fault (m)", order=("no fault", "faulty")),
+                Row("rms_psi", "RMS yaw of η − η_R after the fault (rad)", order=("no fault", "faulty")),
                 Row("energy", "control energy ∫Σu² dt, applied thrust (N² s)", note="no claim in the paper; measured for reference"),
                 Row("energy_commanded", "control energy ∫Σu² dt, commanded thrust (N² s)", note="no claim in the paper; measured for reference"),
             ),

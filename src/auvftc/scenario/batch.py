@@ -42,7 +42,7 @@ from typing import Any
 import numpy as np
 
 from ..simulation import Result, run_loop
-from .build import Built, build, compute_metrics
+from .build import Built, build, compute_metrics, kept_diagnostics
 
 __all__ = ["NotBatchable", "stack", "build_batch", "BatchBuilt"]
 
@@ -180,6 +180,7 @@ class BatchBuilt:
             seed=[np.random.SeedSequence(s) for s in self.seeds],
             progress=progress,
             record=record,
+            keep_diagnostics=kept_diagnostics(m.metrics),
             **self.merged,
         )
         if first.observer is not None:

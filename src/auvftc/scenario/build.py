@@ -20,7 +20,16 @@ from ..vehicle import DOF_NAMES, VehicleModel, load_vehicle
 from .registry import REGISTRIES
 from .yamlio import ScenarioError, parse_path
 
-__all__ = ["Built", "build", "pydantic_error"]
+__all__ = ["Built", "build", "pydantic_error", "kept_diagnostics"]
+
+#: the controller diagnostic holding the reference-model output η_R (active DOFs) that
+#: ``metrics.tracking_error: reference_model`` measures the error against
+REFERENCE_MODEL_DIAGNOSTIC = "eta_R"
+
+
+def kept_diagnostics(settings) -> tuple[str, ...]:
+    """Controller diagnostics the metrics read, logged also with ``record="metrics"``."""
+    return (REFERENCE_MODEL_DIAGNOSTIC,) if settings.tracking_error == "reference_model" else ()
 
 _MSG = {
     "extra_forbidden": "unknown key",
@@ -83,6 +92,7 @@ class Built:
             seed=m.seed,
             limits=self.limits,
             progress=progress,
+            keep_diagnostics=kept_diagnostics(m.metrics),
         )
         if self.observer is not None:
             res.attrs["observer"] = m.observer.type
@@ -102,7 +112,9 @@ class Built:
 def compute_metrics(res: Result, settings) -> dict[str, Any]:
     """Tracking, effort and (observer runs) estimation metrics on the valid span.
 
-    Tracking errors always use the true state, whatever the feedback mode. Energy is
+    Tracking errors always use the true state, whatever the feedback mode, against η_d or
+    (``tracking_error: reference_model``) the controller's logged reference-model output
+    ``eta_R``. Energy is
     computed from the applied thrust (``energy``) and from the commanded thrust
     (``energy_commanded``), both with the scenario's `integral_rule`; RMS and MATE
     average by its `mean`. With `smoothing_window`, ``settling_all_movavg`` and
@@ -113,7 +125,7 @@ def compute_metrics(res: Result, settings) -> dict[str, Any]:
     the true quantity of the observer's `disturbance_kind`.
     """
     names = [DOF_NAMES[i] for i in res.dofs]
-    e = res.tracking_error()
+    e = res.tracking_error(res.diagnostics[REFERENCE_MODEL_DIAGNOSTIC] if settings.tracking_error == "reference_model" else None)
     out = _metrics.summarize(
         res.t, e, res.u_applied, dofs_names=names, t_start=settings.t_start, tol=settings.tol, valid=res.valid,
         u_cmd=res.u_cmd, rule=settings.integral_rule, weighting=settings.mean,
@@ -233,6 +245,11 @@ def build(scenario) -> Built:
         except ValueError as exc:
             raise _component_error(scenario, exc, ("reference", "prefilter")) from None
     controller = _construct(scenario, "controller", m.controller, ("controller",), vehicle=nominal, dt=timing.dt_control)
+    if m.metrics.tracking_error == "reference_model" and not getattr(controller, "has_reference_model", False):
+        raise scenario.error(
+            f"controller {m.controller.type!r} has no reference model (its tracking error can only be against η_d: use 'desired')",
+            ("metrics", "tracking_error"),
+        )
 
     # actuators and their faults
     thruster_faults = []

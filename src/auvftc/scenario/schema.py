@@ -164,7 +164,10 @@ class MetricsSpec(_Strict):
     the commanded, unsaturated thrust (``energy_commanded``). With `smoothing_window`
     (s), the error's centered moving average over that window is also judged:
     ``settling_all_movavg`` (enters and stays in ±tol, all channels) and
-    ``first_entry_all_movavg`` (every channel has entered ±tol once).
+    ``first_entry_all_movavg`` (every channel has entered ±tol once). `tracking_error` is
+    the reference of the tracking error e = η − reference: ``desired`` (default), the
+    scenario's η_d, or ``reference_model``, the output η_R of the controller's own
+    reference model (controllers with one, e.g. ``rnn_smc``: 000 defines e = η_R − η).
 
     Estimation metrics (observer runs): RMS of the velocity / disturbance estimation
     error over t ≥ estimation_t_start, the RMS of ‖η̇̂ − η̇‖ over the first
@@ -178,6 +181,7 @@ class MetricsSpec(_Strict):
     integral_rule: Literal["trapezoid", "rectangle"] = "trapezoid"
     mean: Literal["time", "samples"] = "time"
     smoothing_window: float | None = Field(default=None, gt=0)
+    tracking_error: Literal["desired", "reference_model"] = "desired"
     estimation_t_start: float = Field(default=0.0, ge=0)
     estimation_tol: float = Field(default=0.05, gt=0)
     estimation_early: float = Field(default=5.0, gt=0)

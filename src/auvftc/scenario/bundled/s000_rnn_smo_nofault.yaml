@@ -70,6 +70,9 @@ metrics:
   # fault onset at 20 s (the claim is about the initial stage)
   t_start: 20.0
   tol: 0.05
+  # 000's tracking error is e = η_R − η (eq. 26), against the controller's reference-model output:
+  # against η_d the RMS (≈ 0.37 m in x) is the reference model's lag, the same with and without the fault
+  tracking_error: reference_model
   estimation_tol: 0.05
   estimation_t_end: 20.0
   estimation_early: 5.0
