@@ -193,6 +193,12 @@ S003 = Study(
         "PD baseline structure and gains not in the seed (note §4.1); disturbance pulse [10, 10, 0, 0, 0, 0] N at 87 s for 0.2 s",
         "true plant 1.1 × nominal on M, C, D; experiment-like noise σ = 2 mm, 0.4°; Table II is an experiment, absolute values not expected",
         "RMS per channel as Table II defines it, sqrt(1/N Σ e(i)²) over the N control samples (metrics: mean = samples)",
+        "the ISMC's yaw error grows (max |e_ψ| 0.04 rad in the first 10 s, 0.12 rad by 130 s) as the paper's adaptive gain "
+        "does: ρ̂̇₁ = γ₁ λ_max(K_d) ‖s‖ has no leakage and the sensor noise keeps ‖s‖ > 0, so ρ̂₁ rises linearly "
+        "(0.0016 s⁻¹, 0.20 at 130 s), the peak command from 37 N to 103 N and the time at the ±20 N limits from 9 % to 60 %. "
+        "Yaw shows it because Table I's K_p,ψ = 0.06 leaves its sliding surface K_d ë + K_p ė + K_i e = 0 lightly damped "
+        "(ω_n = 2.8 rad/s, ζ = 0.11; ζ = 0.5–2.7 on the other DOFs). With γ₁ = 0 max |e_ψ| stays ≤ 0.05 rad, with "
+        "noise-free sensors ≤ 4e-4 rad, with K_p,ψ = 0.6 ≤ 0.014 rad: a property of the method, not a defect",
     ),
 )
 
@@ -258,6 +264,11 @@ S000 = Study(
         "ODIN matrices are placeholders (neutrally buoyant sphere, m = 125 kg); thruster matrix sign pattern reconstructed",
         "saturation limits ±300 N (lost); reference = 2nd-order model (ω_n = 3, ζ = 0.8) from seed 001",
         "no numeric results survive in seed 000: rows carry its qualitative claims",
+        "tracking error e = η − η_R against the controller's reference model, as 000 defines it (metrics: tracking_error = "
+        "reference_model). The fault is applied (thruster 1's applied/commanded ratio falls to 0.5 with a 4 s time constant from "
+        "20 s) and compensated (its command is 60 % larger over 95–100 s; commanded energy 7.4e5 vs 4.9e5 N² s); against η_d the RMS is the reference "
+        "model's lag (X 0.373 m, Y 0.189 m, equal to 4 digits with and without the fault), which hid the fault's "
+        "≤ 9 mm effect",
     ),
 )
 
@@ -283,6 +294,12 @@ S001 = Study(
     reconstructions=(
         "equations of 001 were lost in extraction: observer, controller and comparison designs are reconstructions (note §8)",
         "ODIN placeholder model as in 000; fault f = 0.3 incipient on thruster 1 from 20 s",
+        "the ASMO's sign gain ϖ̂ (ϖ̂̇ = κ_α |Δ₁|) only grows, as the law is written (no leakage). In x and y the observer "
+        "slides, but the 1 ms Euler step leaves Δ₁ chattering at ≈ 1.4e-5 m, never 0, so ϖ̂ creeps up at ≈ 3e-4 s⁻¹ "
+        "(0.29 at 20 s, 0.34 at 100 s). In yaw after the fault Δ₁ stays one-signed at 7–9e-4 rad (the observer's model, "
+        "the network output, lacks the fault), so ϖ̂_ψ rises at ≈ 0.015 s⁻¹ (0.23 at 20 s, 0.66 at 100 s) while |Δ₁| "
+        "slowly falls: the law raising the gain to the mismatch. Not a defect; the observer's adaptation_deadzone "
+        "(off, as in the paper) is the remedy for the creep",
     ),
 )
 
