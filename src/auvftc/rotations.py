@@ -50,7 +50,12 @@ def skew(a: np.ndarray) -> np.ndarray:
 
 
 def wrap_angle(a: np.ndarray) -> np.ndarray:
-    """Wrap angles to the interval [-π, π)."""
+    """Wrap angles (rad, any shape) to the half-open interval [-π, π): both +π and −π map to −π.
+
+    The package's one angle wrap: every angle error and angle increment (controllers,
+    observers, filters, sensors, references, tracking metrics, report) goes through it;
+    the compiled filter kernels use a scalar twin tested bit for bit against it.
+    """
     w = (np.asarray(a, dtype=float) + np.pi) % (2.0 * np.pi) - np.pi
     # (a + π) mod 2π can round up to 2π for a just below −π: keep the interval half open
     return np.where(w >= np.pi, w - 2.0 * np.pi, w)
