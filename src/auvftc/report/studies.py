@@ -141,8 +141,8 @@ def _case002(case: str, suffix: str) -> Case:
             "consumption ∫Σu² dt, commanded thrust (10⁹ N² s)",
             {m: v[7] for m, v in vals.items()},
             scale=1e-9,
-            note="the paper's definition as its magnitude implies: 4.46e9 exceeds the ≤ 6.5e8 N²s that eight "
-            "±900 N thrusters can apply in 100 s, so it is computed from the commanded, unsaturated input",
+            note="the paper's 4.46e9 exceeds the ≤ 6.5e8 N²s that eight ±900 N thrusters can apply in 100 s, so it "
+            "is likely computed from the commanded, unsaturated input; ours is ≈ 17 × larger (peak commands ≈ 1.5e5 N)",
         ),
         Row(
             "energy",
