@@ -263,8 +263,9 @@ def comparison_table(title: str, runs: list[tuple[str, dict]], degrees: bool = F
     from .units import metric_unit
 
     # the headline metrics; the integral ones (iae, ise, itae, itse) are in the saved JSON
-    skip = ("iae_", "ise_", "itae_", "itse_", "settling_")
-    keys = [k for k in runs[0][1] if k != "status" and (k == "settling_all" or not k.startswith(skip))]
+    skip = ("iae_", "ise_", "itae_", "itse_", "settling_", "first_entry_")
+    keep = ("settling_all", "settling_all_movavg", "first_entry_all", "first_entry_all_movavg")
+    keys = [k for k in runs[0][1] if k != "status" and (k in keep or not k.startswith(skip))]
     rows = []
     for k in keys:
         unit, factor = metric_unit(k, degrees)

@@ -26,7 +26,9 @@ instance) attributes, each with the default that applies when it is not declared
   ``lumped=`` carrying the controller's lumped-dynamics estimate, or None when the
   controller provides none (default False);
 * controller: ``provides_lumped_estimate`` — it exposes ``lumped_estimate`` (..., n) for
-  such observers (default False);
+  such observers (default False); ``has_reference_model`` — it logs the reference it
+  actually tracks, η_R, as its diagnostic ``eta_R``, so the metrics can measure e = η − η_R
+  (``metrics.tracking_error: reference_model``; default False);
 * thruster fault: ``before_saturation`` — applied to the command before the thrust limits
   (default False: to the saturated thrust).
 
@@ -215,7 +217,7 @@ DECLARATIONS: dict[str, dict[str, tuple[Any, tuple | None]]] = {
         "disturbance_kind": (None, ("lumped_acceleration", "drift", None)),
         "uses_controller_estimate": (False, (True, False)),
     },
-    "controller": {"provides_lumped_estimate": (False, (True, False))},
+    "controller": {"provides_lumped_estimate": (False, (True, False)), "has_reference_model": (False, (True, False))},
     "thruster_fault": {"before_saturation": (False, (True, False))},
 }
 

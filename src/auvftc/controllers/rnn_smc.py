@@ -182,6 +182,8 @@ class _RNNSMC:
     provides_lumped_estimate = True  # `lumped_estimate` feeds the 000/001 observers
 
     _law = None  # "gradient" | "taylor": the output-weight law (controllers.rnn)
+    #: logs the reference it tracks, η_R (diagnostic ``eta_R``): metrics can measure e = η − η_R
+    has_reference_model = True
     #: the learning rates of a merged batch (scenario.batch) are (B,) arrays, one scalar rate per run
     batch_ranks = {"rates": 0}
 

@@ -139,14 +139,27 @@ _T2 = {  # 002 Table 2 (note §13): MATE per DOF (m, rad), conv time (s), consum
 def _case002(case: str, suffix: str) -> Case:
     vals = {m: _T2[(case, m)] for m in ("proposed", "traditional")}
     rows = _per_dof("mate", "MATE", "m", {m: v[:6] for m, v in vals.items()})
+    conv = {m: v[6] for m, v in vals.items()}
     rows += (
-        Row("settling_all", "conv. time, all |e_i| ≤ 0.01 (s)", {m: v[6] for m, v in vals.items()}),
+        Row("settling_all", "conv. time as defined: all |e_i| ≤ 0.01 from T on (s)", conv,
+            note="never reached (∞) under the study's sensor noise: the true error keeps crossing ±0.01"),
+        Row("first_entry_all_movavg", "conv. time: every e_i, 1 s centered moving average, has entered ±0.01 (s)", conv,
+            note="measurable under noise; the moving average of the error also never stays within ±0.01 "
+            "(settling_all_movavg = ∞), so this dates the end of the initial transient"),
         Row(
-            "energy",
-            "consumption ∫Σu² dt (10⁹ N² s)",
+            "energy_commanded",
+            "consumption ∫Σu² dt, commanded thrust (10⁹ N² s)",
             {m: v[7] for m, v in vals.items()},
             scale=1e-9,
-            note="the paper's 4.46e9 exceeds ∫Σu²dt ≤ 6.5e8 N²s possible at ±900 N over 100 s; compare orderings only",
+            note="the paper's 4.46e9 exceeds the ≤ 6.5e8 N²s that eight ±900 N thrusters can apply in 100 s, so it "
+            "is likely computed from the commanded, unsaturated input; ours is ≈ 17 × larger (peak commands ≈ 1.5e5 N)",
+        ),
+        Row(
+            "energy",
+            "consumption ∫Σu² dt, applied thrust (10⁹ N² s)",
+            {m: v[7] for m, v in vals.items()},
+            scale=1e-9,
+            note="after saturation and faults; at most 6.5e8 N²s, so compare the ordering only",
         ),
     )
     return Case(case, {"proposed": f"s002_proposed_{suffix}", "traditional": f"s002_traditional_{suffix}"}, rows)
@@ -178,7 +191,7 @@ S003 = Study(
             {"PD": "s003_pd", "MIMO-ESO ISMC": "s003_ismc"},
             _per_dof(
                 "rms",
-                "RMS",
+                "sample RMS",
                 "m",
                 {"PD": [0.0438, 0.0539, 0.037, 5.92, 8.04, 5.48], "MIMO-ESO ISMC": [0.0209, 0.0294, 0.0143, 1.59, 2.52, 2.27]},
                 angles_deg=True,
@@ -189,6 +202,13 @@ S003 = Study(
         "M* read off C*; D* surge term completed; G* from W = B = 588.6 N, z_g = 0.05 m (note §1.5)",
         "PD baseline structure and gains not in the seed (note §4.1); disturbance pulse [10, 10, 0, 0, 0, 0] N at 87 s for 0.2 s",
         "true plant 1.1 × nominal on M, C, D; experiment-like noise σ = 2 mm, 0.4°; Table II is an experiment, absolute values not expected",
+        "RMS per channel as Table II defines it, sqrt(1/N Σ e(i)²) over the N control samples (metrics: mean = samples)",
+        "the ISMC's yaw error grows (max |e_ψ| 0.04 rad in the first 10 s, 0.12 rad by 130 s) as the paper's adaptive gain "
+        "does: ρ̂̇₁ = γ₁ λ_max(K_d) ‖s‖ has no leakage and the sensor noise keeps ‖s‖ > 0, so ρ̂₁ rises linearly "
+        "(0.0016 s⁻¹, 0.20 at 130 s), the peak command from 37 N to 103 N and the time at the ±20 N limits from 9 % to 60 %. "
+        "Yaw shows it because Table I's K_p,ψ = 0.06 leaves its sliding surface K_d ë + K_p ė + K_i e = 0 lightly damped "
+        "(ω_n = 2.8 rad/s, ζ = 0.11; ζ = 0.5–2.7 on the other DOFs). With γ₁ = 0 max |e_ψ| stays ≤ 0.05 rad, with "
+        "noise-free sensors ≤ 4e-4 rad, with K_p,ψ = 0.6 ≤ 0.014 rad: a property of the method, not a defect",
     ),
 )
 
@@ -207,15 +227,16 @@ S004 = Study(
         Case(
             "actuator faults (Table 3)",
             {"FTFTARSMC": "s004_ftftarsmc", "CWA": "s004_cwa", "CWO": "s004_cwo"},
-            _per_dof("itae", "ITAE", "m s²", {m: v[0] for m, v in _T3.items()})
-            + _per_dof("itse", "ITASE", "m² s²", {m: v[1] for m, v in _T3.items()})
-            + _per_dof("ise", "IASE", "m² s", {m: v[2] for m, v in _T3.items()}),
+            _per_dof("itae", "ITAE (rectangle sum)", "m s²", {m: v[0] for m, v in _T3.items()})
+            + _per_dof("itse", "ITASE (rectangle sum)", "m² s²", {m: v[1] for m, v in _T3.items()})
+            + _per_dof("ise", "IASE (rectangle sum)", "m² s", {m: v[2] for m, v in _T3.items()}),
         ),
     ),
     reconstructions=(
         "vehicle: Fossen prolate-spheroid recipe for a 1.7 m × 0.2 m, 70 kg hull, C_dc = 0.5 (note §1.4)",
         "per-DOF limits [600, 500, 500, 150, 150, 150]; plume (R7); 38-point path and encircle (§5.3); T = 200 s, dt = 1 ms",
         "the paper's claim 'best overall' is not supported by its Table 3; verdicts compare cell by cell",
+        "ITAE, ITASE and IASE are left rectangle sums Σ g(t_k)·dt at dt = 1 ms over [0, 200 s] (metrics: integral_rule = rectangle)",
     ),
 )
 
@@ -238,10 +259,14 @@ S000 = Study(
             "fault vs no fault",
             {"no fault": "s000_rnn_smo_nofault", "faulty": "s000_rnn_smo"},
             (
-                Row("rms_x", "RMS X after the fault (m)", order=("no fault", "faulty"),
-                    note="paper: tracking ability decreases with the fault but the path is kept"),
-                Row("rms_y", "RMS Y after the fault (m)", order=("no fault", "faulty")),
-                Row("energy", "control energy ∫Σu² dt (N² s)", note="no claim in the paper; measured for reference"),
+                Row("rms_x", "RMS X of η − η_R after the fault (m)", order=("no fault", "faulty"),
+                    note="paper: tracking ability decreases with the fault but the path is kept; the error is the "
+                    "paper's e = η_R − η against the controller's reference model (against η_d the RMS is the "
+                    "reference model's lag, 0.373 m in X, identical with and without the fault)"),
+                Row("rms_y", "RMS Y of η − η_R after the fault (m)", order=("no fault", "faulty")),
+                Row("rms_psi", "RMS yaw of η − η_R after the fault (rad)", order=("no fault", "faulty")),
+                Row("energy", "control energy ∫Σu² dt, applied thrust (N² s)", note="no claim in the paper; measured for reference"),
+                Row("energy_commanded", "control energy ∫Σu² dt, commanded thrust (N² s)", note="no claim in the paper; measured for reference"),
             ),
         ),
     ),
@@ -249,6 +274,11 @@ S000 = Study(
         "ODIN matrices are placeholders (neutrally buoyant sphere, m = 125 kg); thruster matrix sign pattern reconstructed",
         "saturation limits ±300 N (lost); reference = 2nd-order model (ω_n = 3, ζ = 0.8) from seed 001",
         "no numeric results survive in seed 000: rows carry its qualitative claims",
+        "tracking error e = η − η_R against the controller's reference model, as 000 defines it (metrics: tracking_error = "
+        "reference_model). The fault is applied (thruster 1's applied/commanded ratio falls to 0.5 with a 4 s time constant from "
+        "20 s) and compensated (its command is 60 % larger over 95–100 s; commanded energy 7.4e5 vs 4.9e5 N² s); against η_d the RMS is the reference "
+        "model's lag (X 0.373 m, Y 0.189 m, equal to 4 digits with and without the fault), which hid the fault's "
+        "≤ 9 mm effect",
     ),
 )
 
@@ -264,7 +294,8 @@ S001 = Study(
             (
                 Row("est_vel_rms_early", "velocity estimation RMS, first 5 s (m/s, rad/s)", order=("ASMO", "TSMO", "HGO"),
                     note="paper: ASMO best in the early stage, high-gain observer worst"),
-                Row("energy", "control energy ∫Σu² dt (N² s)", note="paper: HGO's large gain causes chattering"),
+                Row("energy", "control energy ∫Σu² dt, applied thrust (N² s)", note="paper: HGO's large gain causes chattering"),
+                Row("energy_commanded", "control energy ∫Σu² dt, commanded thrust (N² s)", note="paper: HGO's large gain causes chattering"),
                 Row("chattering", "control total variation per second (N/s)", order=("ASMO", "TSMO", "HGO"),
                     note="paper: the high-gain observer's large gain and the terminal SMO's sign term make the control chatter"),
             ),
@@ -273,6 +304,12 @@ S001 = Study(
     reconstructions=(
         "equations of 001 were lost in extraction: observer, controller and comparison designs are reconstructions (note §8)",
         "ODIN placeholder model as in 000; fault f = 0.3 incipient on thruster 1 from 20 s",
+        "the ASMO's sign gain ϖ̂ (ϖ̂̇ = κ_α |Δ₁|) only grows, as the law is written (no leakage). In x and y the observer "
+        "slides, but the 1 ms Euler step leaves Δ₁ chattering at ≈ 1.4e-5 m, never 0, so ϖ̂ creeps up at ≈ 3e-4 s⁻¹ "
+        "(0.29 at 20 s, 0.34 at 100 s). In yaw after the fault Δ₁ stays one-signed at 7–9e-4 rad (the observer's model, "
+        "the network output, lacks the fault), so ϖ̂_ψ rises at ≈ 0.015 s⁻¹ (0.23 at 20 s, 0.66 at 100 s) while |Δ₁| "
+        "slowly falls: the law raising the gain to the mismatch. Not a defect; the observer's adaptation_deadzone "
+        "(off, as in the paper) is the remedy for the creep",
     ),
 )
 

@@ -24,7 +24,7 @@ from .registry import PLUGIN_ERRORS, REGISTRIES
 from .yamlio import ScenarioError, parse_path
 
 __all__ = ["Built", "build", "pydantic_error", "compute_metrics", "event_onsets", "log_bytes", "check_log_size", "memory_limit",
-           "resolve_file", "resolve_paths"]
+           "resolve_file", "resolve_paths", "kept_diagnostics"]
 
 MEMORY_ENV = "AUVFTC_MAX_MEMORY"  # GB; the CLI's --max-memory sets it (also for local campaign workers)
 DEFAULT_MEMORY_LIMIT = 8 * 2**30
@@ -113,6 +113,15 @@ def resolve_paths(data: dict, folder) -> dict:
                 d["path"] = str(Path(folder) / d["path"])
     return out
 
+#: the controller diagnostic holding the reference-model output η_R (active DOFs) that
+#: ``metrics.tracking_error: reference_model`` measures the error against
+REFERENCE_MODEL_DIAGNOSTIC = "eta_R"
+
+
+def kept_diagnostics(settings) -> tuple[str, ...]:
+    """Controller diagnostics the metrics read, logged also with ``record="metrics"``."""
+    return (REFERENCE_MODEL_DIAGNOSTIC,) if settings.tracking_error == "reference_model" else ()
+
 _MSG = {
     "extra_forbidden": "unknown key",
     "missing": "missing required key",
@@ -175,6 +184,7 @@ class Built:
             seed=m.seed,
             limits=self.limits,
             progress=progress,
+            keep_diagnostics=kept_diagnostics(m.metrics),
         )
         if self.observer is not None:
             res.attrs["observer"] = m.observer.type
@@ -199,15 +209,28 @@ def compute_metrics(res: Result, settings, onsets=None, u_limits=None) -> dict[s
     The fault-tolerance metrics (`fault_tolerance_metrics`) are added when the event
     `onsets` (s) or the thrusters' `u_limits` (N) are given.
 
-    Tracking errors always use the true state, whatever the feedback mode. The
+    Tracking errors always use the true state, whatever the feedback mode, against η_d or
+    (``tracking_error: reference_model``) the controller's logged reference-model output
+    ``eta_R``. Energy is
+    computed from the applied thrust (``energy``) and from the commanded thrust
+    (``energy_commanded``), both with the scenario's `integral_rule`; RMS and MATE
+    average by its `mean`. With `smoothing_window`, ``settling_all_movavg`` and
+    ``first_entry_all_movavg`` judge the error's centered moving average over that
+    window (`metrics.moving_average`) against ±tol. The
     estimation errors compare the logged estimates with the logged truth
     (`simulation._estimation_truth`): η̇̂ − η̇, and the disturbance estimate against
     the true quantity of the observer's `disturbance_kind`.
     """
     names = [DOF_NAMES[i] for i in res.dofs]
+    e = res.tracking_error(res.diagnostics[REFERENCE_MODEL_DIAGNOSTIC] if settings.tracking_error == "reference_model" else None)
     out = _metrics.summarize(
-        res.t, res.tracking_error(), res.u_applied, dofs_names=names, t_start=settings.t_start, tol=settings.tol, valid=res.valid
+        res.t, e, res.u_applied, dofs_names=names, t_start=settings.t_start, tol=settings.tol, valid=res.valid,
+        u_cmd=res.u_cmd, rule=settings.integral_rule, weighting=settings.mean,
     )
+    if settings.smoothing_window is not None:
+        smooth = _metrics.moving_average(res.t, e, settings.smoothing_window, valid=res.valid)
+        out["settling_all_movavg"] = _metrics.settling_time(res.t, smooth, settings.tol, all_channels=True, valid=res.valid)
+        out["first_entry_all_movavg"] = _metrics.first_entry_time(res.t, smooth, settings.tol, all_channels=True, valid=res.valid)
     if "eta_dot" in res.estimates:
         kw = {"t_start": settings.estimation_t_start, "valid": res.valid}
         d = list(res.dofs)
@@ -388,6 +411,11 @@ def build(scenario) -> Built:
         except ValueError as exc:
             raise _component_error(scenario, exc, ("reference", "prefilter")) from None
     controller = _construct(scenario, "controller", m.controller, ("controller",), vehicle=nominal, dt=timing.dt_control)
+    if m.metrics.tracking_error == "reference_model" and not declared("controller", controller, "has_reference_model"):
+        raise scenario.error(
+            f"controller {m.controller.type!r} has no reference model (its tracking error can only be against η_d: use 'desired')",
+            ("metrics", "tracking_error"),
+        )
 
     # actuators and their faults
     thruster_faults = []
