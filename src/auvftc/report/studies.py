@@ -3,12 +3,12 @@
 Each study lists its comparison cases (one bundled scenario per method, identical
 conditions and seeds), the rows of its table (our metric key beside the paper's
 value), and the reconstructions a reader must know about. The paper values are
-copied from the method notes in ``shared/papers/`` (which parsed them from the seed
-texts); a row without paper values carries the paper's qualitative claim as an
+copied from the papers' tables (their method pages in ``docs/methods/`` say where each
+comes from); a row without paper values carries the paper's qualitative claim as an
 ordering of methods (best first) or a bound.
 
 Ordering verdicts compare the paper's table *cell by cell* (not its prose where the
-two disagree, e.g. 004 §6: Table 3 does not support "best overall").
+two disagree, e.g. study 004: its Table 3 does not support "best overall").
 """
 
 from __future__ import annotations
@@ -52,7 +52,7 @@ class Case:
 class Study:
     key: str
     title: str
-    note: str  # shared/papers file
+    note: str  # the method page in docs/methods/
     proposed: str
     cases: tuple[Case, ...]
     reconstructions: tuple[str, ...]
@@ -128,7 +128,7 @@ def ordering_verdict(ours: dict[str, float], row: Row, *, nonfinite: str = "skip
 
 
 # --------------------------------------------------------------------------- 002
-_T2 = {  # 002 Table 2 (note §13): MATE per DOF (m, rad), conv time (s), consumption (1e9 N² s)
+_T2 = {  # 002 Table 2: MATE per DOF (m, rad), conv time (s), consumption (1e9 N² s)
     ("no fault", "proposed"): [0.005835, 0.005216, 0.008697, 0.002535, 0.002318, 0.008297, 6.50, 4.46],
     ("no fault", "traditional"): [0.012322, 0.009210, 0.008769, 0.009238, 0.023862, 0.029805, 14.72, 10.1],
     ("faults", "proposed"): [0.007403, 0.005158, 0.008662, 0.002522, 0.002288, 0.011250, 6.50, 4.45],
@@ -168,13 +168,13 @@ def _case002(case: str, suffix: str) -> Case:
 S002 = Study(
     key="002",
     title="NTSMC with adaptive reaching law, wavelet-denoised sensors, sensor + thruster faults (ROPOS → RexROV stand-in)",
-    note="002-arl-ntsmc-ftc.md",
+    note="docs/methods/arl-ntsmc.md",
     proposed="proposed",
     cases=(_case002("no fault", "nofault"), _case002("faults", "faults")),
     reconstructions=(
         "vehicle: RexROV (ROPOS stand-in), published UUV Simulator parameters; ROPOS's own parameters are not public",
         "duration 100 s, dt 0.01 s (not given); wavelet db4 / 3 levels / soft threshold; noise unit readings (sensors.py)",
-        "'traditional method' = the same NTSMC with the exponential reaching law ṡ = −k sgn(s) − q s (note §16 item 19)",
+        "'traditional method' = the same NTSMC with the exponential reaching law ṡ = −k sgn(s) − q s",
         "thruster 1 'failed by 75 %' read as l11 = 0.25 (A % convention); q4 = 1e-5, σ4 = σ5 = 1e-6 (lost exponent signs; 1e6 makes all thrusters bang-bang at ±900 N even on the nominal loop)",
     ),
 )
@@ -183,7 +183,7 @@ S002 = Study(
 S003 = Study(
     key="003",
     title="Adaptive MIMO-ESO + integral SMC vs PD (60 kg six-thruster pool robot)",
-    note="003-mimo-eso-ismc.md",
+    note="docs/methods/eso-ismc.md",
     proposed="MIMO-ESO ISMC",
     cases=(
         Case(
@@ -199,8 +199,8 @@ S003 = Study(
         ),
     ),
     reconstructions=(
-        "M* read off C*; D* surge term completed; G* from W = B = 588.6 N, z_g = 0.05 m (note §1.5)",
-        "PD baseline structure and gains not in the seed (note §4.1); disturbance pulse [10, 10, 0, 0, 0, 0] N at 87 s for 0.2 s",
+        "M* read off C*; D* surge term completed; G* from W = B = 588.6 N, z_g = 0.05 m",
+        "PD baseline structure and gains not in the seed; disturbance pulse [10, 10, 0, 0, 0, 0] N at 87 s for 0.2 s",
         "true plant 1.1 × nominal on M, C, D; experiment-like noise σ = 2 mm, 0.4°; Table II is an experiment, absolute values not expected",
         "RMS per channel as Table II defines it, sqrt(1/N Σ e(i)²) over the N control samples (metrics: mean = samples)",
         "the ISMC's yaw error grows (max |e_ψ| 0.04 rad in the first 10 s, 0.12 rad by 130 s) as the paper's adaptive gain "
@@ -213,7 +213,7 @@ S003 = Study(
 )
 
 # --------------------------------------------------------------------------- 004
-_T3 = {  # 004 Table 3 (note §6): ITAE, ITASE, IASE per DOF
+_T3 = {  # 004 Table 3: ITAE, ITASE, IASE per DOF
     "FTFTARSMC": ([206.7718, 45.3205, 33.4241, 14.3956, 24.8612, 180.7496], [2.1955, 0.1031, 1.9037, 0.0104, 0.0309, 1.6545], [0.0997, 0.0011, 1.3802, 0.0001, 0.0004, 0.0243]),
     "CWA": ([325.5508, 26.7925, 34.2774, 14.1360, 18.7225, 279.7739], [2.6156, 0.0471, 1.9877, 0.0111, 0.0196, 2.6131], [0.1369, 0.0006, 1.4256, 0.0001, 0.0002, 0.0644]),
     "CWO": ([193.1567, 41.1993, 33.3455, 20.0825, 28.9049, 207.3014], [1.9803, 0.0862, 1.8076, 0.0203, 0.0421, 2.1813], [0.0984, 0.0010, 1.3446, 0.0002, 0.0005, 0.0379]),
@@ -221,7 +221,7 @@ _T3 = {  # 004 Table 3 (note §6): ITAE, ITASE, IASE per DOF
 S004 = Study(
     key="004",
     title="Adaptive FTESO + fixed-time NCFTSM SMC with auxiliary anti-saturation system (70 kg torpedo, reconstructed)",
-    note="004-fixed-time-fteso-smc.md",
+    note="docs/methods/fixed-time-fteso.md",
     proposed="FTFTARSMC",
     cases=(
         Case(
@@ -233,7 +233,7 @@ S004 = Study(
         ),
     ),
     reconstructions=(
-        "vehicle: Fossen prolate-spheroid recipe for a 1.7 m × 0.2 m, 70 kg hull, C_dc = 0.5 (note §1.4)",
+        "vehicle: Fossen prolate-spheroid recipe for a 1.7 m × 0.2 m, 70 kg hull, C_dc = 0.5",
         "per-DOF limits [600, 500, 500, 150, 150, 150]; plume (R7); 38-point path and encircle (§5.3); T = 200 s, dt = 1 ms",
         "the paper's claim 'best overall' is not supported by its Table 3; verdicts compare cell by cell",
         "ITAE, ITASE and IASE are left rectangle sums Σ g(t_k)·dt at dt = 1 ms over [0, 200 s] (metrics: integral_rule = rectangle)",
@@ -244,7 +244,7 @@ S004 = Study(
 S000 = Study(
     key="000",
     title="RNN model-inversion SMC with a sliding-mode observer, saturation-aware reference (ODIN, horizontal plane)",
-    note="000-rnn-smo-ftc.md",
+    note="docs/methods/rnn-smc-smo.md",
     proposed="faulty",
     cases=(
         Case(
@@ -285,7 +285,7 @@ S000 = Study(
 S001 = Study(
     key="001",
     title="Adaptive sliding-mode observer + RNN integral SMC vs high-gain and terminal SMO designs (ODIN figure-8)",
-    note="001-asmo-rnn-ismc.md",
+    note="docs/methods/asmo-rnn-ismc.md",
     proposed="ASMO",
     cases=(
         Case(
@@ -302,7 +302,7 @@ S001 = Study(
         ),
     ),
     reconstructions=(
-        "equations of 001 were lost in extraction: observer, controller and comparison designs are reconstructions (note §8)",
+        "equations of 001 were lost in extraction: observer, controller and comparison designs are reconstructions",
         "ODIN placeholder model as in 000; fault f = 0.3 incipient on thruster 1 from 20 s",
         "the ASMO's sign gain ϖ̂ (ϖ̂̇ = κ_α |Δ₁|) only grows, as the law is written (no leakage). In x and y the observer "
         "slides, but the 1 ms Euler step leaves Δ₁ chattering at ≈ 1.4e-5 m, never 0, so ϖ̂ creeps up at ≈ 3e-4 s⁻¹ "
