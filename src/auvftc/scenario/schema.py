@@ -327,6 +327,20 @@ class TunedSpec(_Strict):
 
 
 class ScenarioModel(_Strict):
+    """The validated content of one scenario file (every key is documented in docs/tutorials).
+
+    Sections: ``vehicle`` (a bundled name or a vehicle file, plus ``uncertainty`` for the
+    true plant), ``initial`` state (η in m and rad; ν or η̇), ``timing`` (``duration`` s,
+    ``dt_control`` s, ``substeps`` or ``dt_plant``), ``reference``, ``controller`` and
+    optional ``observer`` (a registered ``type`` and its parameters), ``feedback``
+    (``true-state``, ``measured`` or ``observer``), ``actuators`` (saturation, thruster
+    faults), ``environment`` (current, disturbances), ``sensors`` (suite, faults, filter),
+    ``seed``, ``metrics`` settings, divergence ``limits`` and, for files written by
+    ``auvftc tune``, the ``tuned`` record of what produced them. Unknown keys and
+    impossible values are rejected with the key named; `auvftc.scenario.Scenario.with_`
+    changes values of a loaded scenario and validates them at once.
+    """
+
     name: str
     description: str = ""
     paper: str | None = None
