@@ -89,13 +89,41 @@ def _stop_on_signals(message: str):
 
 
 def _set_memory_limit(gb: Optional[float]) -> None:
+    """--max-memory: the limit for this command (and its local campaign workers), restored after it."""
     if gb is None:
         return
     if not (math.isfinite(gb) and gb > 0):
         _fail(f"--max-memory: must be a positive number of GB, got {gb}")
     from .scenario.build import MEMORY_ENV
 
+    previous = os.environ.get(MEMORY_ENV)
     os.environ[MEMORY_ENV] = repr(float(gb))  # also read by local campaign workers
+
+    def restore():
+        if previous is None:
+            os.environ.pop(MEMORY_ENV, None)
+        else:
+            os.environ[MEMORY_ENV] = previous
+
+    _ON_EXIT.append(restore)
+
+
+_ON_EXIT: list = []  # what a command changed in the process (e.g. the memory limit), undone when it ends
+
+
+def _restoring(command):
+    """Decorator: undo the command's process-wide changes (`_ON_EXIT`) however it ends."""
+    import functools
+
+    @functools.wraps(command)
+    def wrapper(*args, **kwargs):
+        try:
+            return command(*args, **kwargs)
+        finally:
+            while _ON_EXIT:
+                _ON_EXIT.pop()()
+
+    return wrapper
 
 
 def _fmt(x) -> str:
@@ -275,6 +303,7 @@ def comparison_table(title: str, runs: list[tuple[str, dict]], degrees: bool = F
 
 
 @app.command()
+@_restoring
 def run(
     scenarios: list[str] = typer.Argument(..., help="bundled scenario names or paths to scenario YAML files"),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="write each run's time series (netCDF) and metrics (JSON) here"),
@@ -577,6 +606,7 @@ def _check_campaign_name(spec: str) -> None:
 
 
 @campaign_app.command("run")
+@_restoring
 def campaign_run(
     spec: str = typer.Argument(..., help="campaign YAML file or bundled campaign name"),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="output folder (default results/<campaign name>)"),

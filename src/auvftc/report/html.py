@@ -156,7 +156,7 @@ def write_report(out_dir: Path, studies, rows, figures: dict[str, list[str]], *,
     import plotly.offline
 
     from .figures import interactive_figures, method_colors
-    from .reproduce import TUNED_PREFIX
+    from .studies import TUNED_PREFIX
     from .robustness import ROBUSTNESS
 
     out_dir = Path(out_dir)

@@ -26,12 +26,11 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .studies import STUDIES, Study, ordering_verdict, run_key
+from .studies import STUDIES, TUNED_PREFIX, Study, ordering_verdict, run_key
 
 __all__ = ["run_studies", "build_tables", "TableRow", "load_tables", "write_outputs", "tuned_scenario",
            "tuned_for", "provenance_info", "verdict_changes", "markdown_tables"]
 
-TUNED_PREFIX = "tuned/"
 
 
 @dataclass

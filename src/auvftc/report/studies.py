@@ -20,6 +20,9 @@ __all__ = ["Row", "Case", "Study", "STUDIES", "ordering_verdict", "run_key"]
 
 DEG = 180.0 / math.pi
 
+#: the tuned-gain twin of a study scenario is the bundled scenario tuned/<name> (written by `auvftc tune`)
+TUNED_PREFIX = "tuned/"
+
 
 @dataclass(frozen=True)
 class Row:
