@@ -611,14 +611,14 @@ def run_loop(
                 log_eta_dot_ref[k] = ref.eta_dot
             if actuators.faults and full_record:
                 logs["thruster_faults_active"][k] = actuators.active(t, B)
-            for name, val in controller.diagnostics.items():
-                if not (full_record or name in keep_diagnostics):
-                    continue
-                buf = diag_logs.get(name)
-                if buf is None:
-                    shape = np.shape(val)[0 if single else 1 :]
-                    buf = diag_logs[name] = np.full((T, B) + shape, np.nan)
-                buf[k] = val
+            if full_record or keep_diagnostics:  # record="metrics" keeps only the named ones (none in most campaigns)
+                diag = controller.diagnostics
+                for name, val in (diag.items() if full_record else ((n, diag[n]) for n in keep_diagnostics if n in diag)):
+                    buf = diag_logs.get(name)
+                    if buf is None:
+                        shape = np.shape(val)[0 if single else 1 :]
+                        buf = diag_logs[name] = np.full((T, B) + shape, np.nan)
+                    buf[k] = val
             if k == N or code.all():
                 break
             if environment is not None:
