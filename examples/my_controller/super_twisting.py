@@ -6,10 +6,15 @@ super-twisting algorithm, Levant 1993), realised on the nominal model by the sha
 inverse dynamics and allocated to the thrusters.
 """
 
+from typing import Annotated
+
 import numpy as np
 
 from auvftc.actuators import Allocator
 from auvftc.controllers.base import gain, inverse_dynamics, tracking_errors
+from auvftc.parameters import PerRun  # "may differ between the runs of one batch"
+
+Gain = Annotated[float | list[float], PerRun()]  # per run: stacked (B, 1) or (B, n); `gain` takes both
 
 
 class SuperTwistingSMC:
@@ -27,8 +32,7 @@ class SuperTwistingSMC:
 
     context = ("vehicle", "dt")  # the builder passes the nominal model and the control period
 
-    def __init__(self, vehicle, dt: float, lam: float | list[float] = 1.0,
-                 k1: float | list[float] = 1.0, k2: float | list[float] = 0.1):
+    def __init__(self, vehicle, dt: float, lam: Gain = 1.0, k1: Gain = 1.0, k2: Gain = 0.1):
         self.vehicle, self.dt = vehicle, float(dt)
         n = vehicle.n
         self.lam, self.k1, self.k2 = gain(lam, n, "lam"), gain(k1, n, "k1"), gain(k2, n, "k2")

@@ -122,18 +122,23 @@ class Allocator:
     def __post_init__(self):
         Bs = self.thrusters.B[list(self.dofs), :]
         m = Bs.shape[1]
-        w = np.ones(m) if self.weights is None else np.broadcast_to(np.asarray(self.weights, dtype=float), (m,))
+        w = np.ones(m) if self.weights is None else np.asarray(self.weights, dtype=float)
+        w = np.broadcast_to(w, w.shape[:-1] + (m,)) if w.ndim > 1 else np.broadcast_to(w, (m,))  # (m,) or per run (B, m)
         if np.any(w <= 0):
             raise ValueError(f"allocation.weights must be positive, got {np.asarray(w).tolist()}")
-        Wh = np.diag(np.sqrt(1.0 / w))
         # W^{-1/2} (B_s W^{-1/2})^+ equals the weighted inverse for full row rank and
         # is the minimum weighted-norm least-squares solution otherwise.
-        P = Wh @ np.linalg.pinv(Bs @ Wh)
+        if w.ndim == 1:
+            Wh = np.diag(np.sqrt(1.0 / w))
+            P = Wh @ np.linalg.pinv(Bs @ Wh)
+        else:  # one weighting per run: W^{-1/2} as a column/row scaling of each run's matrix
+            wh = np.sqrt(1.0 / w)
+            P = wh[..., :, None] * np.linalg.pinv(Bs * wh[..., None, :])
         object.__setattr__(self, "matrix", _readonly(P))
 
     def __call__(self, tau_s: np.ndarray) -> np.ndarray:
         """Thruster commands (..., m) for a desired force on the active DOFs (..., n)."""
-        if self.matrix.ndim > 2:  # one weighting per run (a merged batch, scenario.batch): (B, m, n)
+        if self.matrix.ndim > 2:  # one weighting per run (per-run allocation weights): (B, m, n)
             return np.einsum("...ij,...j->...i", self.matrix, tau_s)
         return np.einsum("ij,...j->...i", self.matrix, tau_s)
 

@@ -646,6 +646,12 @@ def campaign_run(
         for name in [n for n in logging.root.manager.loggerDict if n == "distributed" or n.startswith("distributed.")]:
             logging.getLogger(name).setLevel(logging.CRITICAL)
     total = camp.n_runs * len(camp.spec.methods)
+    fixed = camp.fixed_keys
+    if fixed:
+        from rich.markup import escape
+
+        err_console.print(f"note: {escape(', '.join(fixed))} cannot differ within a batch (not declared per run by the component; "
+                          "auvftc list components --params): each run is simulated alone", highlight=False, soft_wrap=True)
     with _stop_on_signals(f"finished batches are in {out}; continue with --resume"):
         with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[rate]}"),
                       TimeElapsedColumn(), TimeRemainingColumn(), console=err_console) as prog:

@@ -62,13 +62,14 @@ from __future__ import annotations
 import functools
 import math
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
 import numpy as np
 
 from auvftc.contracts import Current, Disturbance  # the contracts (re-exported here)
 from auvftc.rotations import inertial_to_body_force
 from auvftc.streams import NormalBlocks, generators
+from auvftc.parameters import PerRun, is_per_run, number
 
 __all__ = [
     "Current",
@@ -109,34 +110,19 @@ TORPEDO_SURVEY_SINUSOIDS: dict[str, list[float]] = {
 # --------------------------------------------------------------------------
 
 
-def _float(name: str, value: object, *, gt: float | None = None, ge: float | None = None) -> float:
-    try:
-        x = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: must be a number, got {value!r}") from None
-    if not math.isfinite(x):
-        raise ValueError(f"{name}: must be finite, got {value!r}")
-    if gt is not None and not x > gt:
-        raise ValueError(f"{name}: must be > {gt:g}, got {value!r}")
-    if ge is not None and not x >= ge:
-        raise ValueError(f"{name}: must be ≥ {ge:g}, got {value!r}")
-    return x
+def _float(name: str, value: object, *, gt: float | None = None, ge: float | None = None):
+    """A finite number within bounds, or per-run numbers (`auvftc.parameters.number`)."""
+    return number(name, value, gt=gt, ge=ge)
 
 
 def _array(name: str, value: object) -> np.ndarray:
-    try:
-        a = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: must be a list of numbers, got {value!r}") from None
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name}: must be finite, got {value!r}")
-    return a
+    return np.asarray(number(name, value), dtype=float)
 
 
 def _dof_vector(name: str, value: object) -> np.ndarray:
-    """A per-DOF list of exactly 6 numbers -> read-only array (6,)."""
+    """A per-DOF list of exactly 6 numbers -> read-only array (6,), or (B, 6) per run."""
     a = _array(name, value)
-    if a.shape != (_NDOF,):
+    if a.shape != (_NDOF,) and not (is_per_run(value) and a.ndim == 2 and a.shape[-1] == _NDOF):
         raise ValueError(f"{name}: must be a list of 6 numbers (X, Y, Z, K, M, N), got shape {a.shape}")
     a.setflags(write=False)
     return a
@@ -144,10 +130,11 @@ def _dof_vector(name: str, value: object) -> np.ndarray:
 
 def _dof_rows(name: str, value: object) -> np.ndarray:
     """A per-DOF list of 6 numbers, or k such lists -> array (k, 6)."""
+    batched = is_per_run(value)  # per-run values: (B, 6) or (B, k, 6)
     a = _array(name, value)
-    if a.ndim == 1:
-        a = a[None, :]
-    if a.ndim != 2 or a.shape[-1] != _NDOF or a.shape[0] < 1:
+    if a.ndim == 1 + batched:
+        a = a[..., None, :]
+    if a.ndim != 2 + batched or a.shape[-1] != _NDOF or a.shape[-2] < 1:
         raise ValueError(f"{name}: must be 6 numbers per DOF or a list of such rows (k, 6), got shape {a.shape}")
     return a
 
@@ -265,7 +252,7 @@ class ConstantCurrent(_Stateless):
         Direction angles α_c, β_c (rad). Default 0 (current towards north).
     """
 
-    def __init__(self, speed: float, alpha: float = 0.0, beta: float = 0.0) -> None:
+    def __init__(self, speed: Annotated[float, PerRun()], alpha: Annotated[float, PerRun(0)] = 0.0, beta: Annotated[float, PerRun(0)] = 0.0) -> None:
         self.speed = _float("speed", speed)
         self.alpha = _float("alpha", alpha)
         self.beta = _float("beta", beta)
@@ -354,35 +341,33 @@ class GaussMarkovCurrent:
         Time constant of β_c (s), > 0. Default 100 s [placeholder].
     """
 
-    #: merged-batch parameters are (B,) arrays (scenario.batch): V_c is one number per run
-    batch_rank = 0
 
     def __init__(
         self,
-        mu: float,
-        w_mean: float,
-        w_variance: float,
-        v0: float | None = None,
-        v_min: float | None = None,
-        v_max: float | None = None,
-        alpha: float = 0.0,
-        beta: float = 0.0,
+        mu: Annotated[float, PerRun(0)],
+        w_mean: Annotated[float, PerRun(0)],
+        w_variance: Annotated[float, PerRun(0)],
+        v0: Annotated[float | None, PerRun(0)] = None,
+        v_min: Annotated[float | None, PerRun(0)] = None,
+        v_max: Annotated[float | None, PerRun(0)] = None,
+        alpha: Annotated[float, PerRun(0)] = 0.0,
+        beta: Annotated[float, PerRun(0)] = 0.0,
         noise: Literal["continuous", "per_step"] = "continuous",
-        direction_sigma: float = 0.0,
-        direction_tau: float = 100.0,
+        direction_sigma: Annotated[float, PerRun(0)] = 0.0,
+        direction_tau: Annotated[float, PerRun(0)] = 100.0,
     ) -> None:
         self.mu = _float("mu", mu, gt=0.0)
         self.w_mean = _float("w_mean", w_mean)
         self.w_variance = _float("w_variance", w_variance, ge=0.0)
         self.v_min = None if v_min is None else _float("v_min", v_min)
         self.v_max = None if v_max is None else _float("v_max", v_max)
-        if self.v_min is not None and self.v_max is not None and self.v_min > self.v_max:
+        if self.v_min is not None and self.v_max is not None and np.any(np.asarray(self.v_min) > self.v_max):
             raise ValueError(f"v_min: must be ≤ v_max ({self.v_max!r}), got {self.v_min!r}")
         if v0 is None:
             self.v0 = self._clamp_scalar(self.w_mean / self.mu)
         else:
             self.v0 = _float("v0", v0)
-            if self._clamp_scalar(self.v0) != self.v0:
+            if np.any(self._clamp_scalar(self.v0) != self.v0):
                 raise ValueError(f"v0: must lie in [v_min, v_max] = [{self.v_min}, {self.v_max}], got {v0!r}")
         self.alpha = _float("alpha", alpha)
         self.beta = _float("beta", beta)
@@ -393,7 +378,12 @@ class GaussMarkovCurrent:
         self._t: float | None = None
         self._rng: np.random.Generator | None = None
 
-    def _clamp_scalar(self, v: float) -> float:
+    def _clamp_scalar(self, v):
+        """v within [v_min, v_max]: a float, or per-run values."""
+        if np.ndim(v) or np.ndim(self.v_min) or np.ndim(self.v_max):
+            lo = -np.inf if self.v_min is None else self.v_min
+            hi = np.inf if self.v_max is None else self.v_max
+            return np.minimum(np.maximum(v, lo), hi)
         if self.v_min is not None:
             v = max(v, self.v_min)
         if self.v_max is not None:
@@ -568,10 +558,10 @@ class SinusoidalDisturbance(_Stateless):
 
     def __init__(
         self,
-        amplitude: list[float] | list[list[float]],
-        omega: list[float] | list[list[float]],
-        phase: list[float] | list[list[float]] | None = None,
-        offset: list[float] | None = None,
+        amplitude: Annotated[list[float] | list[list[float]], PerRun()],
+        omega: Annotated[list[float] | list[list[float]], PerRun()],
+        phase: Annotated[list[float] | list[list[float]] | None, PerRun()] = None,
+        offset: Annotated[list[float] | None, PerRun()] = None,
         frame: Literal["body", "inertial"] = "body",
     ) -> None:
         amp = _dof_rows("amplitude", amplitude)
@@ -637,10 +627,8 @@ class PulseDisturbance(_Stateless):
         ``start`` and ``start + duration`` (s).
     """
 
-    #: merged-batch times (scenario.batch) are (B,) arrays: one start and duration per run
-    batch_rank = 0
 
-    def __init__(self, force: list[float], start: float, duration: float) -> None:
+    def __init__(self, force: Annotated[list[float], PerRun(0)], start: Annotated[float, PerRun(0)], duration: Annotated[float, PerRun(0)]) -> None:
         self.force = _dof_vector("force", force)
         self.start = _float("start", start)
         self.duration = _float("duration", duration, gt=0.0)
@@ -705,16 +693,14 @@ class PlumeDisturbance(_Stateless):
         Apply the "above the vent" condition (default True); False uses L₁ ≤ D alone.
     """
 
-    #: merged-batch parameters (scenario.batch) are (B,) arrays: they act on one distance per run
-    batch_rank = 0
 
     def __init__(
         self,
-        force: float = 20.0,
-        diameter: float = 30.0,
-        x_c: float = 210.54724,
-        y_c: float = 19.00057,
-        z_c: float = 57.3737,
+        force: Annotated[float, PerRun(0)] = 20.0,
+        diameter: Annotated[float, PerRun(0)] = 30.0,
+        x_c: Annotated[float, PerRun(0)] = 210.54724,
+        y_c: Annotated[float, PerRun(0)] = 19.00057,
+        z_c: Annotated[float, PerRun(0)] = 57.3737,
         z_axis: Literal["up", "down"] = "up",
         above_only: bool = True,
     ) -> None:
@@ -727,7 +713,7 @@ class PlumeDisturbance(_Stateless):
         if not isinstance(above_only, (bool, np.bool_)):
             raise ValueError(f"above_only: must be true or false, got {above_only!r}")
         self.above_only = bool(above_only)
-        self.vent = np.array([self.x_c, self.y_c, self.z_c])
+        self.vent = np.stack(np.broadcast_arrays(np.asarray(self.x_c), self.y_c, self.z_c), axis=-1)  # (3,) or per run (B, 3)
         self.vent.setflags(write=False)
 
     def inertial_force(self, eta: np.ndarray) -> np.ndarray:

@@ -79,9 +79,11 @@ for a new run (every fault has a ``reset()``, a no-op for the stateless ones).
 from __future__ import annotations
 
 import math
-from typing import Literal
+from typing import Annotated, Literal
 
 import numpy as np
+
+from auvftc.parameters import PerRun, number
 
 __all__ = [
     "CHANNELS",
@@ -148,7 +150,7 @@ def incipient(t, onset: float, time_constant: float, end: float | None = None) -
     [000] Eq. (41): k11(t) = 0.5 (1 - e^{-(t-20)/4}); [001] Eq. (43) with
     lambda_f = 1/T. ``time_constant`` T > 0 (s).
     """
-    _check_positive("time_constant", time_constant)
+    number("time_constant", time_constant, gt=0.0)
     t = np.asarray(t, dtype=float)
     x = np.maximum(t - onset, 0.0) / time_constant
     return np.where(_window(t, onset, end), -np.expm1(-x), 0.0)
@@ -159,7 +161,7 @@ def ramp(t, onset: float, duration: float, end: float | None = None) -> np.ndarr
 
     ``duration`` > 0 (s); for a step use :func:`abrupt`.
     """
-    _check_positive("duration", duration)
+    number("duration", duration, gt=0.0)
     t = np.asarray(t, dtype=float)
     x = np.clip((t - onset) / duration, 0.0, 1.0)
     return np.where(_window(t, onset, end), x, 0.0)
@@ -199,45 +201,13 @@ def slow(
 # --------------------------------------------------------------------------
 
 
-def _finite_scalar(name: str, value) -> float:
-    if isinstance(value, bool):
-        raise ValueError(f"{name}: must be a number, got {value!r}")
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: must be a number, got {value!r}") from None
-    if not math.isfinite(x):
-        raise ValueError(f"{name}: must be finite, got {value!r}")
-    return x
-
-
-def _positive(name: str, value) -> float:
-    x = _finite_scalar(name, value)
-    if x <= 0:
-        raise ValueError(f"{name}: must be > 0, got {value!r}")
-    return x
-
-
-def _check_positive(name: str, value) -> None:
-    """A profile parameter: a number or an array of them (one per run), all finite and > 0."""
-    x = np.asarray(value, dtype=float) if not isinstance(value, bool) else None
-    if x is None or not (np.all(np.isfinite(x)) and np.all(x > 0)):
-        raise ValueError(f"{name}: must be a finite number > 0, got {value!r}")
-
-
-def _onset_end(onset, end) -> tuple[float, float | None]:
-    t0 = _finite_scalar("onset", onset)
-    if t0 < 0:
-        raise ValueError(f"onset: must be a time >= 0, got {onset!r}")
+def _onset_end(onset, end):
+    """Onset (s, ≥ 0) and end (s, after the onset, or None): numbers, or per-run arrays."""
+    t0 = number("onset", onset, ge=0.0)
     if end is None:
         return t0, None
-    if isinstance(end, bool):
-        raise ValueError(f"end: must be a number, got {end!r}")
-    try:
-        t1 = float(end)
-    except (TypeError, ValueError):
-        raise ValueError(f"end: must be a number, got {end!r}") from None
-    if math.isnan(t1) or t1 <= t0:
+    t1 = number("end", end)
+    if not np.all(np.asarray(t1) > np.asarray(t0)):
         raise ValueError(f"end: must be after onset ({t0}), got {end!r}")
     return t0, t1
 
@@ -298,10 +268,6 @@ class _Fault:
     """Onset/end window, activation flags and a readable repr shared by all faults."""
 
     before_saturation = False
-    #: per-run parameters of a merged batch (scenario.batch): time parameters are (B,) arrays,
-    #: like an array of times; values acting on the faulted signal broadcast against it
-    batch_rank = 0
-    batch_ranks = {"onset": 0, "end": 0, "t1": 0, "time_constant": 0, "ramp_duration": 0}
     onset: float
     end: float | None
 
@@ -325,7 +291,6 @@ class _Fault:
 
 
 class _ThrusterFault(_Fault):
-    batch_rank = 1  # magnitudes, biases, ... act on the faulted columns (B, len(thrusters))
     thrusters: tuple[int, ...]
 
     def _index(self):
@@ -409,12 +374,12 @@ class LossOfEffectiveness(_ThrusterFault):
     def __init__(
         self,
         thrusters: list[int],
-        magnitude: float | list[float],
-        onset: float,
+        magnitude: Annotated[float | list[float], PerRun()],
+        onset: Annotated[float, PerRun(0)],
         profile: Literal["abrupt", "incipient", "ramp"] = "abrupt",
-        time_constant: float | None = None,
-        ramp_duration: float | None = None,
-        end: float | None = None,
+        time_constant: Annotated[float | None, PerRun(0)] = None,
+        ramp_duration: Annotated[float | None, PerRun(0)] = None,
+        end: Annotated[float | None, PerRun(0)] = None,
     ) -> None:
         self.thrusters = _indices(thrusters)
         self.magnitude = _array("magnitude", magnitude, len(self.thrusters))
@@ -427,7 +392,7 @@ class LossOfEffectiveness(_ThrusterFault):
         if profile == "incipient":
             if time_constant is None:
                 raise ValueError("time_constant: required for profile='incipient'")
-            self.time_constant = _positive("time_constant", time_constant)
+            self.time_constant = number("time_constant", time_constant, gt=0.0)
         elif time_constant is not None:
             raise ValueError(f"time_constant: only used with profile='incipient' (profile is {profile!r})")
         else:
@@ -435,7 +400,7 @@ class LossOfEffectiveness(_ThrusterFault):
         if profile == "ramp":
             if ramp_duration is None:
                 raise ValueError("ramp_duration: required for profile='ramp'")
-            self.ramp_duration = _positive("ramp_duration", ramp_duration)
+            self.ramp_duration = number("ramp_duration", ramp_duration, gt=0.0)
         elif ramp_duration is not None:
             raise ValueError(f"ramp_duration: only used with profile='ramp' (profile is {profile!r})")
         else:
@@ -501,7 +466,7 @@ class StuckThruster(_ThrusterFault):
         Output while stuck; default: hold the command at onset.
     """
 
-    def __init__(self, thrusters: list[int], onset: float, value: float | list[float] | None = None) -> None:
+    def __init__(self, thrusters: list[int], onset: Annotated[float, PerRun(0)], value: Annotated[float | list[float] | None, PerRun()] = None) -> None:
         self.thrusters = _indices(thrusters)
         self.onset, self.end = _onset_end(onset, None)
         self.value = None if value is None else _array("value", value, len(self.thrusters))
@@ -548,7 +513,7 @@ class ThrusterBias(_ThrusterFault):
     ``bias`` (N) is a scalar, one per thruster, or batched ``(..., len(thrusters))``.
     """
 
-    def __init__(self, thrusters: list[int], bias: float | list[float], onset: float, end: float | None = None) -> None:
+    def __init__(self, thrusters: list[int], bias: Annotated[float | list[float], PerRun()], onset: Annotated[float, PerRun(0)], end: Annotated[float | None, PerRun(0)] = None) -> None:
         self.thrusters = _indices(thrusters)
         self.bias = _array("bias", bias, len(self.thrusters))
         self.onset, self.end = _onset_end(onset, end)
@@ -598,10 +563,10 @@ class GeneralizedActuatorFault(_ThrusterFault):
     def __init__(
         self,
         thrusters: list[int],
-        effectiveness: float | list[float],
-        offset: float | list[float],
-        rate: float | list[float],
-        onset: float,
+        effectiveness: Annotated[float | list[float], PerRun()],
+        offset: Annotated[float | list[float], PerRun()],
+        rate: Annotated[float | list[float], PerRun()],
+        onset: Annotated[float, PerRun(0)],
     ) -> None:
         self.thrusters = _indices(thrusters)
         n = len(self.thrusters)
@@ -658,7 +623,7 @@ class SensorGain(_SensorFault):
     May carry batch dimensions.
     """
 
-    def __init__(self, channel: str, gain: float | list[float], onset: float, end: float | None = None) -> None:
+    def __init__(self, channel: str, gain: Annotated[float | list[float], PerRun(0)], onset: Annotated[float, PerRun(0)], end: Annotated[float | None, PerRun(0)] = None) -> None:
         self.channel = _channel(channel)
         self.gain = _array("gain", gain)
         if np.any(self.gain <= 0) or np.any(self.gain > 1):
@@ -709,14 +674,14 @@ class SensorBias(_SensorFault):
     def __init__(
         self,
         channel: str,
-        bias: float | list[float],
-        onset: float,
-        end: float | None = None,
+        bias: Annotated[float | list[float], PerRun(0)],
+        onset: Annotated[float, PerRun(0)],
+        end: Annotated[float | None, PerRun(0)] = None,
         profile: Literal["abrupt", "slow"] = "abrupt",
-        t1: float | None = None,
-        ripple: float = _SLOW_B,
-        w1: float = _SLOW_W1,
-        w2: float = _SLOW_W2,
+        t1: Annotated[float | None, PerRun(0)] = None,
+        ripple: Annotated[float, PerRun(0)] = _SLOW_B,
+        w1: Annotated[float, PerRun(0)] = _SLOW_W1,
+        w2: Annotated[float, PerRun(0)] = _SLOW_W2,
     ) -> None:
         self.channel = _channel(channel)
         self.bias = _array("bias", bias)
@@ -727,14 +692,12 @@ class SensorBias(_SensorFault):
         if t1 is None:
             self.t1 = self.onset + _SLOW_RISE
         else:
-            self.t1 = _finite_scalar("t1", t1)
-            if self.t1 <= self.onset:
+            self.t1 = number("t1", t1)
+            if np.any(np.asarray(self.t1) <= self.onset):
                 raise ValueError(f"t1: end of the slow ramp must be after onset ({self.onset}), got {t1!r}")
-        self.ripple = _finite_scalar("ripple", ripple)
-        if self.ripple < 0:
-            raise ValueError(f"ripple: amplitude must be >= 0, got {ripple!r}")
-        self.w1 = _finite_scalar("w1", w1)
-        self.w2 = _finite_scalar("w2", w2)
+        self.ripple = number("ripple", ripple, ge=0.0)
+        self.w1 = number("w1", w1)
+        self.w2 = number("w2", w2)
 
     def offset(self, t) -> np.ndarray:
         """The additive fault y_m - y at time(s) t, shape ``broadcast(t, bias)``."""
@@ -788,7 +751,7 @@ class SensorFreeze(_SensorFault):
     ``end`` the sensor reads the true value again.
     """
 
-    def __init__(self, channel: str, onset: float, value: float | list[float] | None = None, end: float | None = None) -> None:
+    def __init__(self, channel: str, onset: Annotated[float, PerRun(0)], value: Annotated[float | list[float] | None, PerRun(0)] = None, end: Annotated[float | None, PerRun(0)] = None) -> None:
         self.channel = _channel(channel)
         self.onset, self.end = _onset_end(onset, end)
         self.value = None if value is None else _array("value", value)
@@ -833,7 +796,7 @@ class SensorDropout(_SensorFault):
     good value for the observer/controller (a fault never does).
     """
 
-    def __init__(self, channel: str, onset: float, end: float | None = None) -> None:
+    def __init__(self, channel: str, onset: Annotated[float, PerRun(0)], end: Annotated[float | None, PerRun(0)] = None) -> None:
         self.channel = _channel(channel)
         self.onset, self.end = _onset_end(onset, end)
 

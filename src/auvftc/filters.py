@@ -25,7 +25,7 @@ outputs the raw sample of a channel while its window holds a NaN.
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 import numba as nb
 import numpy as np
@@ -34,6 +34,7 @@ from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from auvftc.rotations import wrap_angle
 from auvftc.sensors import ANGLE_CHANNELS, CHANNEL_INDEX, CHANNELS
+from auvftc.parameters import PerRun
 
 __all__ = ["WaveletDenoiser", "MovingAverage", "FirstOrderLowPass"]
 
@@ -1109,7 +1110,7 @@ class FirstOrderLowPass(_ChannelFilter):
 
     def __init__(
         self,
-        time_constant: float | np.ndarray,
+        time_constant: Annotated[float | np.ndarray, PerRun()],
         dt: float,
         channels: list[str] | None = None,
     ) -> None:

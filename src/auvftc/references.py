@@ -40,7 +40,7 @@ Trajectories of the five studies (method notes in ``docs/methods/``):
 from __future__ import annotations
 
 import bisect
-from typing import Literal, NamedTuple
+from typing import Annotated, Literal, NamedTuple
 
 import numpy as np
 import scipy.linalg
@@ -48,6 +48,7 @@ from scipy.interpolate import CubicSpline
 
 from auvftc.contracts import Reference  # the contract (re-exported here)
 from auvftc.rotations import wrap_angle
+from auvftc.parameters import PerRun, number
 
 __all__ = [
     "RefSample",
@@ -89,13 +90,8 @@ class RefSample(NamedTuple):
 
 
 def _as_float_array(name: str, value: object) -> np.ndarray:
-    try:
-        a = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: must be a numeric array, got {value!r}") from None
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name}: must be finite")
-    return a
+    """A finite numeric array (a copy) (`auvftc.parameters.number`)."""
+    return np.array(number(name, value), dtype=float)
 
 
 def _dof_param(name: str, value: object, *, allow_scalar: bool = False) -> np.ndarray:
@@ -184,7 +180,7 @@ class SetPoint:
         The set-point; leading dimensions are batch dimensions.
     """
 
-    def __init__(self, eta: list[float] | np.ndarray) -> None:
+    def __init__(self, eta: Annotated[list[float] | np.ndarray, PerRun()]) -> None:
         self.eta = _dof_param("eta", eta)
 
     def __call__(self, t: float) -> RefSample:
@@ -220,11 +216,11 @@ class Sinusoid:
 
     def __init__(
         self,
-        offset: list[float] | np.ndarray | None = None,
-        amplitude: list[float] | np.ndarray | None = None,
-        omega: list[float] | np.ndarray | None = None,
-        phase: list[float] | np.ndarray | None = None,
-        rate: list[float] | np.ndarray | None = None,
+        offset: Annotated[list[float] | np.ndarray | None, PerRun()] = None,
+        amplitude: Annotated[list[float] | np.ndarray | None, PerRun()] = None,
+        omega: Annotated[list[float] | np.ndarray | None, PerRun()] = None,
+        phase: Annotated[list[float] | np.ndarray | None, PerRun()] = None,
+        rate: Annotated[list[float] | np.ndarray | None, PerRun()] = None,
     ) -> None:
         zeros = [0.0] * _NDOF
         self.offset = _dof_param("offset", zeros if offset is None else offset)
@@ -268,15 +264,13 @@ class Line:
 
     def __init__(
         self,
-        start: list[float] | np.ndarray,
-        velocity: list[float] | np.ndarray,
-        t0: float = 0.0,
+        start: Annotated[list[float] | np.ndarray, PerRun()],
+        velocity: Annotated[list[float] | np.ndarray, PerRun()],
+        t0: Annotated[float, PerRun()] = 0.0,
     ) -> None:
         self.start = _dof_param("start", start)
         self.velocity = _dof_param("velocity", velocity)
-        if not np.isfinite(t0):
-            raise ValueError("t0: must be finite")
-        self.t0 = float(t0)
+        self.t0 = number("t0", t0)
         _broadcast_shape("Line", self.start, self.velocity)
 
     def __call__(self, t: float) -> RefSample:
@@ -332,23 +326,20 @@ class FigureEight:
     the outputs then have shape ``batch + (6,)``.
     """
 
-    #: merged-batch parameters (scenario.batch) are (B,) arrays: each is one number per run,
-    #: written into one column of the (B, 6) outputs
-    batch_rank = 0
 
     def __init__(
         self,
-        ax: float | np.ndarray = 2.0,
-        ay: float | np.ndarray = 2.0,
-        wx: float | np.ndarray = 0.5,
-        wy: float | np.ndarray = 0.25,
-        yaw_rate: float | np.ndarray = 0.1,
-        x0: float | np.ndarray = 0.0,
-        y0: float | np.ndarray = 0.0,
-        z0: float | np.ndarray = 0.0,
-        yaw0: float | np.ndarray = 0.0,
-        phase_x: float | np.ndarray = 0.0,
-        phase_y: float | np.ndarray = 0.0,
+        ax: Annotated[float | np.ndarray, PerRun(0)] = 2.0,
+        ay: Annotated[float | np.ndarray, PerRun(0)] = 2.0,
+        wx: Annotated[float | np.ndarray, PerRun(0)] = 0.5,
+        wy: Annotated[float | np.ndarray, PerRun(0)] = 0.25,
+        yaw_rate: Annotated[float | np.ndarray, PerRun(0)] = 0.1,
+        x0: Annotated[float | np.ndarray, PerRun(0)] = 0.0,
+        y0: Annotated[float | np.ndarray, PerRun(0)] = 0.0,
+        z0: Annotated[float | np.ndarray, PerRun(0)] = 0.0,
+        yaw0: Annotated[float | np.ndarray, PerRun(0)] = 0.0,
+        phase_x: Annotated[float | np.ndarray, PerRun(0)] = 0.0,
+        phase_y: Annotated[float | np.ndarray, PerRun(0)] = 0.0,
         heading: Literal["rate", "tangent"] = "rate",
     ) -> None:
         self.ax = _scalar_param("ax", ax)
@@ -695,7 +686,6 @@ class HydrothermalSurvey:
     as (B,) arrays (points (B, N, 5)); its outputs are then (B, 6), each run's own survey.
     """
 
-    batch_rank = 0
 
     def __init__(
         self,
@@ -888,11 +878,11 @@ class ReferenceModel:
     def __init__(
         self,
         inner: Reference,
-        omega_n: float | list[float] | np.ndarray,
-        zeta: float | list[float] | np.ndarray,
-        eta0: list[float] | np.ndarray | None = None,
-        eta_dot0: list[float] | np.ndarray | None = None,
-        t0: float = 0.0,
+        omega_n: Annotated[float | list[float] | np.ndarray, PerRun()],
+        zeta: Annotated[float | list[float] | np.ndarray, PerRun()],
+        eta0: Annotated[list[float] | np.ndarray | None, PerRun()] = None,
+        eta_dot0: Annotated[list[float] | np.ndarray | None, PerRun()] = None,
+        t0: Annotated[float, PerRun()] = 0.0,
         hold: Literal["foh", "zoh"] = "foh",
     ) -> None:
         if not callable(inner):

@@ -89,13 +89,14 @@ element gets independent noise.
 from __future__ import annotations
 
 import math
-from typing import Literal, NamedTuple, Sequence
+from typing import Annotated, Literal, NamedTuple, Sequence
 
 import numpy as np
 
 from auvftc.contracts import SensorFault  # the contract (re-exported here)
 from auvftc.rotations import wrap_angle
 from auvftc.streams import NormalBlocks, child_generators, generators
+from auvftc.parameters import PerRun
 
 __all__ = [
     "CHANNELS",
@@ -259,18 +260,16 @@ class Sensor:
     read-only arrays of shape (..., 3).
     """
 
-    #: the sample rate fixes each run's noise-stream position: one rate per batch (scenario.batch)
-    batch_fixed = ("rate",)
 
     def __init__(
         self,
         kind: Literal["position", "attitude", "dvl", "gyro"],
         rate: float | None = None,
-        white_sigma: float | list[float] | np.ndarray = 0.0,
-        white_variance: float | list[float] | np.ndarray | None = None,
-        random_walk: float | list[float] | np.ndarray = 0.0,
+        white_sigma: Annotated[float | list[float] | np.ndarray, PerRun()] = 0.0,
+        white_variance: Annotated[float | list[float] | np.ndarray | None, PerRun()] = None,
+        random_walk: Annotated[float | list[float] | np.ndarray, PerRun()] = 0.0,
         random_walk_unit: Literal["si", "deg_per_sqrt_hour", "m_per_s_per_sqrt_hour"] = "si",
-        bias: float | list[float] | np.ndarray = 0.0,
+        bias: Annotated[float | list[float] | np.ndarray, PerRun()] = 0.0,
     ) -> None:
         if kind not in SENSOR_KINDS:
             raise ValueError(f"kind: must be one of {sorted(SENSOR_KINDS)}, got {kind!r}")

@@ -79,27 +79,26 @@ def run_batch(campaign: Campaign, run_indices, with_timeseries: bool = False):
     """Rows (DataFrame) of one batch: every method on every run index; optional time series.
 
     Each method's runs are simulated together along the batch axis (`scenario.batch`).
-    Runs that do not share a structure (`NotBatchable`, e.g. a randomised integer) are
-    simulated as batches of one, through the same code, so every row is the same for any
-    batch size.
+    Runs that do not share a structure (a randomised key that is not per run,
+    `Campaign.fixed_keys`, or `NotBatchable`) are simulated as batches of one, through the
+    same code, so every row is the same for any batch size.
     """
-    import yaml
-
-    from ..scenario import scenario_from_text
+    from ..scenario import scenario_from_data
     from ..scenario.batch import NotBatchable, build_batch
 
     rows, series = [], {}
     run_indices = list(run_indices)
     params = {i: campaign.run_parameters(i) for i in run_indices}
     for method in campaign.spec.methods:
-        dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
-        scenarios = [
-            scenario_from_text(yaml.dump(campaign.scenario_data(method, i), Dumper=dumper, allow_unicode=True), f"run {i} {method}", check=False)
-            for i in run_indices
-        ]
-        try:
-            groups = [(list(run_indices), build_batch(scenarios))]
-        except NotBatchable:
+        # the drawn numbers go straight into the validated scenario model (no YAML text in between)
+        scenarios = [scenario_from_data(campaign.scenario_data(method, i), f"run {i} {method}") for i in run_indices]
+        groups = None
+        if not campaign.fixed_keys:  # every randomised key may differ per run (the components declare it)
+            try:
+                groups = [(list(run_indices), build_batch(scenarios))]
+            except NotBatchable:  # a structural difference the declarations do not show (e.g. a list of another length)
+                groups = None
+        if groups is None:
             groups = [([i], build_batch([sc])) for i, sc in zip(run_indices, scenarios)]
         datasets = []
         for indices, batch in groups:

@@ -184,6 +184,16 @@ class Campaign:
             return n
         return self.spec.runs
 
+    @property
+    def fixed_keys(self) -> list[str]:
+        """The randomised keys that fix a batch's structure: a parameter that its component does
+        not declare per run (`auvftc.parameters.PerRun`), or a structural setting. With any,
+        every run is simulated as a batch of one (same rows, slower)."""
+        from ..scenario.build import varies_per_run
+
+        keys = list(self.spec.parameters) + list(self.spec.grid or {})
+        return [k for k in keys if not all(varies_per_run(d, parse_path(k)) for d in self.method_data.values())]
+
     def run_parameters(self, i: int) -> tuple[dict[str, Any], int]:
         """Parameter values of run i and its scenario seed (the same for every method)."""
         if not 0 <= i < self.n_runs:
@@ -258,7 +268,8 @@ def load_campaign(path: str | Path, *, check_memory: bool = True, batch_size: in
     """
     import yaml
 
-    from ..scenario import load_scenario, scenario_from_text
+    from ..scenario import load_scenario, scenario_from_data
+    from ..scenario.build import build
     from ..scenario.build import check_log_size, resolve_paths
 
     path = Path(path)
@@ -334,7 +345,7 @@ def load_campaign(path: str | Path, *, check_memory: bool = True, batch_size: in
             except KeyError as exc:
                 raise err(f"no such scenario key {exc.args[0]!r} in method {label!r}", ("parameters" if key in spec.parameters else "grid", key)) from None
         try:
-            scenario_from_text(yaml.safe_dump(mdata, allow_unicode=True), f"{path}#methods.{label}", check_memory=False)
+            build(scenario_from_data(mdata, f"{path}#methods.{label}"))
         except ScenarioError as exc:
             raise err(f"method {label!r}: {exc.message if exc.path == '' else exc.path + ': ' + exc.message}", ("methods", label)) from None
         for f in _referenced_files(mdata):
@@ -346,15 +357,14 @@ def load_campaign(path: str | Path, *, check_memory: bool = True, batch_size: in
     # draw run 0 once so that impossible values (e.g. a negative magnitude) surface now
     for label in spec.methods:
         try:
-            sc = scenario_from_text(yaml.safe_dump(camp.scenario_data(label, 0), allow_unicode=True), f"{path}#run0.{label}", check_memory=False)
+            sc = scenario_from_data(camp.scenario_data(label, 0), f"{path}#run0.{label}")
+            built = build(sc)
         except ScenarioError as exc:
             raise err(f"run 0 of method {label!r} is invalid: {exc.path + ': ' if exc.path else ''}{exc.message}", ("parameters",)) from None
         if check_memory:
-            from ..scenario.build import build
-
             n = min(batch_size or spec.batch_size, camp.n_runs)
             try:
-                check_log_size(sc, build(sc).nominal.m, batch=n, record="all" if spec.timeseries else "metrics")
+                check_log_size(sc, built.nominal.m, batch=n, record="all" if spec.timeseries else "metrics")
             except ScenarioError as exc:
                 raise err(f"method {label!r}, a batch of {n} runs: {exc.path}: {exc.message}", ("batch_size",)) from None
     return camp

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..parameters import number, per_dof
 from ..rotations import inertial_to_body_force, wrap_angle
 from ..vehicle.model import VehicleModel
 
@@ -11,26 +12,13 @@ __all__ = ["gain", "scalar", "tracking_errors", "body_force_from_inertial", "inv
 
 
 def gain(value, n: int, name: str) -> np.ndarray:
-    """A per-DOF gain: a scalar, n values, or (..., n) with batch dims; must be finite and ≥ 0."""
-    g = np.asarray(value, dtype=float)
-    if g.ndim == 0:
-        g = np.full(n, float(g))
-    if g.shape[-1] != n:
-        raise ValueError(f"{name}: expected a scalar or {n} values (one per active DOF), got shape {g.shape}")
-    if not np.all(np.isfinite(g)) or np.any(g < 0):
-        raise ValueError(f"{name}: gains must be finite and non-negative, got {g.tolist()}")
-    return g
+    """A per-DOF gain, finite and ≥ 0 (`auvftc.parameters.per_dof`): (n,), or (B, n) per run."""
+    return per_dof(name, value, n, ge=0.0)
 
 
-def scalar(value, name: str, *, positive: bool = False) -> float:
-    """A finite scalar parameter ≥ 0 (> 0 with `positive`); ValueError naming `name` otherwise."""
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: must be a number, got {value!r}") from None
-    if not np.isfinite(x) or x < 0 or (positive and x == 0):
-        raise ValueError(f"{name}: must be finite and {'> 0' if positive else '≥ 0'}, got {value!r}")
-    return x
+def scalar(value, name: str, *, positive: bool = False):
+    """A finite parameter ≥ 0 (> 0 with `positive`): a float, or an array of per-run values."""
+    return number(name, value, **({"gt": 0.0} if positive else {"ge": 0.0}))
 
 
 def tracking_errors(vehicle: VehicleModel, feedback, ref) -> tuple[np.ndarray, np.ndarray]:

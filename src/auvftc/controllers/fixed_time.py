@@ -73,10 +73,11 @@ FTESO estimates. Only the true plant uses Fossen's relative-motion model
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 import numpy as np
 
+from ..parameters import PerRun, column
 from ..actuators import Allocator
 from ..vehicle.model import VehicleModel
 from .base import body_force_from_inertial, gain, scalar, tracking_errors
@@ -189,8 +190,8 @@ def theorem3_conditions(k_2, k_3, k_4, k_5, lambda_1: float, lambda_2: float, k_
         "k4": (lam(k_4, np.min), k5max ** (lambda_2 + 1.0) / (lambda_2 + 1.0)),
         "k2": (lam(k_2, np.min), np.asarray(1.0 / (lambda_2 + 1.0))),
         "k3": (lam(k_3, np.min), n ** ((lambda_1 - 1.0) / 2.0) * (k5max ** (lambda_1 + 1.0) + 1.0) / (lambda_1 + 1.0)),
-        "k_A": (np.asarray(float(k_A)), np.asarray(1.0)),
-        "varpi": (np.asarray(float(varpi)), np.asarray(1.0 / (lambda_2 + 1.0))),
+        "k_A": (np.asarray(k_A, dtype=float), np.asarray(1.0)),
+        "varpi": (np.asarray(varpi, dtype=float), np.asarray(1.0 / (lambda_2 + 1.0))),
     }
 
 
@@ -240,38 +241,35 @@ class FixedTimeFTSMC:
 
     context = ("vehicle", "dt")  # build context (auvftc.contracts)
 
-    #: merged-batch scalars (scenario.batch) that act on one number per run (‖s‖, ‖ξ‖, ‖Δτ‖, â) are
-    #: (B,) arrays; the ADS exponents, used on ξ (B, n) too, are also kept as (B, 1) columns
-    batch_ranks = {name: 0 for name in ("lambda_1", "lambda_2", "varpi", "mu_1", "mu_2", "k_A", "a_hat_0", "epsilon_2")}
 
     def __init__(
         self,
         vehicle: VehicleModel,
         dt: float,
-        beta_3: float | list[float] | None = None,
-        beta_4: float | list[float] | None = None,
-        r_1: float = 0.42,
-        r_2: float = 1.4,
-        epsilon_1: float = 0.01,
-        r_0: float = 2.0,
+        beta_3: Annotated[float | list[float] | None, PerRun()] = None,
+        beta_4: Annotated[float | list[float] | None, PerRun()] = None,
+        r_1: Annotated[float, PerRun()] = 0.42,
+        r_2: Annotated[float, PerRun()] = 1.4,
+        epsilon_1: Annotated[float, PerRun()] = 0.01,
+        r_0: Annotated[float, PerRun()] = 2.0,
         surface: Literal["ncftsm", "kappa-switched"] = "ncftsm",
-        k_1: float | list[float] | None = None,
-        k_2: float | list[float] | None = None,
-        lambda_1: float = 7.0 / 5.0,
-        lambda_2: float = 5.0 / 7.0,
-        varpi: float = 0.5,
-        mu_1: float = 0.001,
-        mu_2: float = 4.0,
-        k_3: float | list[float] | None = None,
-        k_4: float | list[float] | None = None,
-        k_5: float | list[float] | None = None,
-        k_A: float = 0.1,
-        a_hat_0: float = 1.0,
-        epsilon_2: float | None = None,
+        k_1: Annotated[float | list[float] | None, PerRun()] = None,
+        k_2: Annotated[float | list[float] | None, PerRun()] = None,
+        lambda_1: Annotated[float, PerRun(0)] = 7.0 / 5.0,
+        lambda_2: Annotated[float, PerRun(0)] = 5.0 / 7.0,
+        varpi: Annotated[float, PerRun(0)] = 0.5,
+        mu_1: Annotated[float, PerRun(0)] = 0.001,
+        mu_2: Annotated[float, PerRun(0)] = 4.0,
+        k_3: Annotated[float | list[float] | None, PerRun()] = None,
+        k_4: Annotated[float | list[float] | None, PerRun()] = None,
+        k_5: Annotated[float | list[float] | None, PerRun()] = None,
+        k_A: Annotated[float, PerRun(0)] = 0.1,
+        a_hat_0: Annotated[float, PerRun(0)] = 1.0,
+        epsilon_2: Annotated[float | None, PerRun(0)] = None,
         ads: bool = True,
         use_observer: bool = True,
         ads_radial_clamp: bool = True,
-        allocation_weights: list[float] | None = None,
+        allocation_weights: Annotated[list[float] | None, PerRun()] = None,
     ):
         self.vehicle = vehicle
         self.dt = _scalar(dt, "controller.dt")
@@ -300,21 +298,23 @@ class FixedTimeFTSMC:
             raise ValueError(f"controller.{str(exc).removeprefix('surface.')}") from None
         self.lambda_1 = _scalar(lambda_1, "controller.lambda_1")
         self.lambda_2 = _scalar(lambda_2, "controller.lambda_2")
-        if self.lambda_1 <= 1.0:
+        if np.any(np.asarray(self.lambda_1) <= 1.0):
             raise ValueError(f"controller.lambda_1: must be > 1, got {lambda_1!r}")
-        if not self.lambda_2 < 1.0:
+        if not np.all(np.asarray(self.lambda_2) < 1.0):
             raise ValueError(f"controller.lambda_2: must lie in (0, 1), got {lambda_2!r}")
-        self.reaching = BiPowerFixedTime(self.k_3, self.k_4, self.lambda_1, self.lambda_2)
-        self._ads_exponents = (np.array([self.lambda_1]), np.array([self.lambda_2]))  # against ξ (..., n)
+        # λ₁, λ₂ are one number per run (B,) against the norms; as columns against ξ, s (..., n)
+        self.reaching = BiPowerFixedTime(self.k_3, self.k_4, column(self.lambda_1), column(self.lambda_2))
+        self._ads_exponents = tuple(np.asarray(lam, dtype=float).reshape(np.shape(lam) + (1,))
+                                    for lam in (self.lambda_1, self.lambda_2))  # (1,) or (B, 1), against ξ (..., n)
         self.varpi = _scalar(varpi, "controller.varpi")
         self.mu_1 = _scalar(mu_1, "controller.mu_1")
         self.mu_2 = _scalar(mu_2, "controller.mu_2")
-        if not self.mu_1 < self.mu_2:
+        if not np.all(np.asarray(self.mu_1) < self.mu_2):
             raise ValueError(f"controller.mu_2: need 0 < mu_1 < mu_2, got mu_1={mu_1!r}, mu_2={mu_2!r}")
         self.k_A = _scalar(k_A, "controller.k_A", positive=False)
         self.a_hat_0 = _scalar(a_hat_0, "controller.a_hat_0")
         if epsilon_2 is None:
-            if self.k_A >= 1.0:
+            if np.any(np.asarray(self.k_A) >= 1.0):
                 raise ValueError(
                     f"controller.epsilon_2: the default 1/(1 − k_A) needs k_A < 1 (got k_A = {k_A!r}); give epsilon_2"
                 )

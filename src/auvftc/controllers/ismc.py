@@ -45,10 +45,11 @@ the true plant uses Fossen's relative-motion model (`auvftc.vehicle.model`).
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 import numpy as np
 
+from ..parameters import PerRun
 from ..actuators import Allocator
 from ..vehicle.model import VehicleModel
 from .base import gain, scalar, tracking_errors
@@ -99,24 +100,22 @@ class ESOIntegralSMC:
 
     context = ("vehicle", "dt")  # build context (auvftc.contracts)
 
-    #: merged-batch scalars (scenario.batch) of the adaptive gain ρ̂₁ (one number per run) are (B,) arrays
-    batch_ranks = {"gamma_1": 0, "rho_1_0": 0, "lambda_max_K_d": 0}
 
     def __init__(
         self,
         vehicle: VehicleModel,
         dt: float,
-        K_p: float | list[float] | None = None,
-        K_i: float | list[float] | None = None,
-        K_d: float | list[float] = 0.1,
-        K_s: float | list[float] = 0.3,
-        K_sw: float | list[float] | None = None,
-        gamma_1: float = 1.0,
-        rho_1_0: float = 0.0,
+        K_p: Annotated[float | list[float] | None, PerRun()] = None,
+        K_i: Annotated[float | list[float] | None, PerRun()] = None,
+        K_d: Annotated[float | list[float], PerRun()] = 0.1,
+        K_s: Annotated[float | list[float], PerRun()] = 0.3,
+        K_sw: Annotated[float | list[float] | None, PerRun()] = None,
+        gamma_1: Annotated[float, PerRun(0)] = 1.0,
+        rho_1_0: Annotated[float, PerRun(0)] = 0.0,
         switching: Literal["sign", "saturation", "tanh"] = "sign",
-        boundary_layer: float | list[float] = 0.01,
+        boundary_layer: Annotated[float | list[float], PerRun()] = 0.01,
         compensate_disturbance: bool = True,
-        allocation_weights: list[float] | None = None,
+        allocation_weights: Annotated[list[float] | None, PerRun()] = None,
     ):
         self.vehicle = vehicle
         self.dt = _scalar(dt, "controller.dt", positive=True)

@@ -80,10 +80,11 @@ Fossen's relative-motion model (`auvftc.vehicle.model`).
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 import numpy as np
 
+from ..parameters import PerRun, is_per_run
 from ..actuators import Allocator
 from ..vehicle.model import VehicleModel
 from .base import gain, inverse_dynamics, scalar, tracking_errors
@@ -170,42 +171,39 @@ class AdaptiveNTSMC:
 
     context = ("vehicle", "dt")  # build context (auvftc.contracts)
 
-    #: merged-batch scalars (scenario.batch) broadcast against per-run DOF vectors (B, n), except
-    #: those acting on the bounds ρ̂ (B, 5, n)
-    batch_ranks = {"rho_init": 2, "leakage": 2}
 
     def __init__(
         self,
         vehicle: VehicleModel,
         dt: float,
-        beta: float | list[float] = 2.0,
-        gamma: float | list[float] = 1.01,
-        lambda_1: float | list[float] = 15.0,
-        k1: float | list[float] = 8.0,
-        k2: float | list[float] = 0.8,
-        alpha: float | list[float] = 0.45,
-        mu: float | list[float] = 0.5,
-        delta: float | list[float] = 0.9,
-        q0: float | list[float] = 0.1,
-        q1: float | list[float] = 0.1,
-        q2: float | list[float] = 0.01,
-        q3: float | list[float] = 1e-4,
-        q4: float | list[float] = 1e-5,
-        sigma1: float | list[float] | None = None,
-        sigma2: float | list[float] = 4.0,
-        sigma3: float | list[float] = 0.01,
-        sigma4: float | list[float] = 1e-6,
-        sigma5: float | list[float] = 1e-6,
+        beta: Annotated[float | list[float], PerRun()] = 2.0,
+        gamma: Annotated[float | list[float], PerRun()] = 1.01,
+        lambda_1: Annotated[float | list[float], PerRun()] = 15.0,
+        k1: Annotated[float | list[float], PerRun()] = 8.0,
+        k2: Annotated[float | list[float], PerRun()] = 0.8,
+        alpha: Annotated[float | list[float], PerRun()] = 0.45,
+        mu: Annotated[float | list[float], PerRun()] = 0.5,
+        delta: Annotated[float | list[float], PerRun()] = 0.9,
+        q0: Annotated[float | list[float], PerRun()] = 0.1,
+        q1: Annotated[float | list[float], PerRun()] = 0.1,
+        q2: Annotated[float | list[float], PerRun()] = 0.01,
+        q3: Annotated[float | list[float], PerRun()] = 1e-4,
+        q4: Annotated[float | list[float], PerRun()] = 1e-5,
+        sigma1: Annotated[float | list[float] | None, PerRun()] = None,
+        sigma2: Annotated[float | list[float], PerRun()] = 4.0,
+        sigma3: Annotated[float | list[float], PerRun()] = 0.01,
+        sigma4: Annotated[float | list[float], PerRun()] = 1e-6,
+        sigma5: Annotated[float | list[float], PerRun()] = 1e-6,
         switching: Literal["tanh", "sign"] = "tanh",
         reaching: Literal["adaptive", "exponential"] = "adaptive",
-        k_exp: float | list[float] = 0.8,
-        q_exp: float | list[float] = 8.0,
-        rho_init: float | list[float] = 0.0,
-        leakage: float = 0.0,
-        dead_zone: float = 0.0,
+        k_exp: Annotated[float | list[float], PerRun()] = 0.8,
+        q_exp: Annotated[float | list[float], PerRun()] = 8.0,
+        rho_init: Annotated[float | list[float], PerRun(2)] = 0.0,
+        leakage: Annotated[float, PerRun(2)] = 0.0,
+        dead_zone: Annotated[float, PerRun()] = 0.0,
         paper_u1: bool = True,
-        eps: float = SIG_EPS,
-        allocation_weights: list[float] | None = None,
+        eps: Annotated[float, PerRun()] = SIG_EPS,
+        allocation_weights: Annotated[list[float] | None, PerRun()] = None,
     ):
         self.vehicle = vehicle
         self.dt = _scalar(dt, "dt", positive=True)
@@ -240,13 +238,14 @@ class AdaptiveNTSMC:
             raise ValueError(f"controller.reaching: must be 'adaptive' or 'exponential', got {reaching!r}")
         self.reaching = reaching
         r0 = np.asarray(rho_init, dtype=float)
-        if r0.ndim > 1 or (r0.ndim == 1 and r0.shape[0] != N_RHO):
+        core = r0.shape[1:] if is_per_run(rho_init) else r0.shape  # per run: (B, 1, 1) or (B, 5)
+        if core not in ((), (1, 1), (N_RHO,)):
             raise ValueError(f"controller.rho_init: expected one value or {N_RHO} (ρ̂₀…ρ̂₄), got shape {r0.shape}")
         if not np.all(np.isfinite(r0)) or np.any(r0 < 0):
             raise ValueError(f"controller.rho_init: must be finite and ≥ 0, got {r0.tolist()}")
-        self.rho_init = r0[:, None] if r0.ndim == 1 else r0
+        self.rho_init = r0[..., None] if core == (N_RHO,) else r0  # (..., 5, 1) against ρ̂ (..., 5, n)
         self.leakage = _scalar(leakage, "leakage")
-        if self.leakage * self.dt >= 1.0:
+        if np.any(self.leakage * self.dt >= 1.0):
             raise ValueError(f"controller.leakage: need leakage·dt < 1 (Euler stays ≥ ρ̂(0)), got {leakage!r}·{dt!r}")
         self.dead_zone = _scalar(dead_zone, "dead_zone")
         self.paper_u1 = bool(paper_u1)

@@ -21,8 +21,11 @@ M̂_η η̈ + Ĉ_η η̇ + D̂_η η̇ + ĝ_η = J⁻ᵀτ; otherwise at most it
 
 from __future__ import annotations
 
+from typing import Annotated
+
 import numpy as np
 
+from ..parameters import PerRun
 from ..actuators import Allocator
 from ..vehicle.model import VehicleModel
 from .base import body_force_from_inertial, gain, inverse_dynamics, tracking_errors
@@ -39,12 +42,12 @@ class PDController:
         self,
         vehicle: VehicleModel,
         dt: float,
-        kp: float | list[float] = 1.0,
-        kd: float | list[float] = 1.0,
-        ki: float | list[float] = 0.0,
+        kp: Annotated[float | list[float], PerRun()] = 1.0,
+        kd: Annotated[float | list[float], PerRun()] = 1.0,
+        ki: Annotated[float | list[float], PerRun()] = 0.0,
         compensate_restoring: bool = True,
         feedforward: bool = False,
-        allocation_weights: list[float] | None = None,
+        allocation_weights: Annotated[list[float] | None, PerRun()] = None,
     ):
         self.vehicle = vehicle
         self.dt = float(dt)

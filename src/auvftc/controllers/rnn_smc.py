@@ -63,10 +63,11 @@ uses Fossen's relative-motion model (`auvftc.vehicle.model`).
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 import numpy as np
 
+from ..parameters import PerRun, number
 from ..actuators import Allocator
 from ..observers.base import input_gain
 from ..references import ReferenceModel, RefSample
@@ -184,8 +185,6 @@ class _RNNSMC:
     _law = None  # "gradient" | "taylor": the output-weight law (controllers.rnn)
     #: logs the reference it tracks, η_R (diagnostic ``eta_R``): metrics can measure e = η − η_R
     has_reference_model = True
-    #: the learning rates of a merged batch (scenario.batch) are (B,) arrays, one scalar rate per run
-    batch_ranks = {"rates": 0}
 
     def _setup(self, vehicle, dt, Lambda, reaching, rates, n_hidden, weight_seed, nn_input, angle_input,
                omega_n, zeta, reference_model, saturation_aware, freeze_under_saturation, h_leakage, h_bound,
@@ -380,27 +379,27 @@ class RNNModelInversionSMC(_RNNSMC):
         self,
         vehicle: VehicleModel,
         dt: float,
-        Lambda: float | list[float] = 5.0,
-        k: float | list[float] = 5.0,
-        lambda_W: float = 0.5,
-        lambda_alpha: float = 0.5,
-        lambda_beta: float = 0.5,
-        lambda_gamma: float = 0.5,
-        lambda_h: float | list[float] = 5.0,
+        Lambda: Annotated[float | list[float], PerRun()] = 5.0,
+        k: Annotated[float | list[float], PerRun()] = 5.0,
+        lambda_W: Annotated[float, PerRun(0)] = 0.5,
+        lambda_alpha: Annotated[float, PerRun(0)] = 0.5,
+        lambda_beta: Annotated[float, PerRun(0)] = 0.5,
+        lambda_gamma: Annotated[float, PerRun(0)] = 0.5,
+        lambda_h: Annotated[float | list[float], PerRun()] = 5.0,
         robust_reading: Literal["b", "a"] = "b",
         n_hidden: int = 6,
         weight_seed: int = 0,
         nn_input: NNInput = "attitude_velocity",
         angle_input: AngleInput = "wrapped",
-        omega_n: float | list[float] = 3.0,
-        zeta: float | list[float] = 0.8,
+        omega_n: Annotated[float | list[float], PerRun()] = 3.0,
+        zeta: Annotated[float | list[float], PerRun()] = 0.8,
         reference_model: bool = True,
         saturation_aware: bool = True,
         freeze_under_saturation: Freeze = "none",
-        h_leakage: float | list[float] = 0.0,
-        h_bound: float | list[float] | None = None,
+        h_leakage: Annotated[float | list[float], PerRun()] = 0.0,
+        h_bound: Annotated[float | list[float] | None, PerRun()] = None,
         observer_feed: Feed = "full",
-        allocation_weights: list[float] | None = None,
+        allocation_weights: Annotated[list[float] | None, PerRun()] = None,
     ):
         n = vehicle.n
         self.k = gain(k, n, "controller.k")
@@ -465,45 +464,43 @@ class RNNIntegralSMC(_RNNSMC):
         self,
         vehicle: VehicleModel,
         dt: float,
-        Lambda: float | list[float] = 5.0,
-        k: float | list[float] = 5.0,
-        reaching_exponent: float = 5.0 / 7.0,
-        Gamma_W: float = 0.5,
-        Gamma_alpha: float = 0.5,
-        Gamma_beta: float = 0.5,
-        Gamma_gamma: float = 0.5,
-        Gamma_h: float | list[float] = 150.0,
-        h_exponent: float = 12.0 / 5.0,
-        phi: float | list[float] = 0.01,
+        Lambda: Annotated[float | list[float], PerRun()] = 5.0,
+        k: Annotated[float | list[float], PerRun()] = 5.0,
+        reaching_exponent: Annotated[float, PerRun()] = 5.0 / 7.0,
+        Gamma_W: Annotated[float, PerRun(0)] = 0.5,
+        Gamma_alpha: Annotated[float, PerRun(0)] = 0.5,
+        Gamma_beta: Annotated[float, PerRun(0)] = 0.5,
+        Gamma_gamma: Annotated[float, PerRun(0)] = 0.5,
+        Gamma_h: Annotated[float | list[float], PerRun()] = 150.0,
+        h_exponent: Annotated[float, PerRun()] = 12.0 / 5.0,
+        phi: Annotated[float | list[float], PerRun()] = 0.01,
         robust: Literal["adaptive", "known_bound"] = "adaptive",
-        K: float | list[float] = [6.0, 3.0, 7.5],  # noqa: B006 - read-only default, copied by gain()
+        K: Annotated[float | list[float], PerRun()] = [6.0, 3.0, 7.5],  # noqa: B006 - read-only default, copied by gain()
         n_hidden: int = 6,
         weight_seed: int = 0,
         nn_input: NNInput = "pose_velocity",
         angle_input: AngleInput = "wrapped",
-        omega_n: float | list[float] = 3.0,
-        zeta: float | list[float] = 0.8,
+        omega_n: Annotated[float | list[float], PerRun()] = 3.0,
+        zeta: Annotated[float | list[float], PerRun()] = 0.8,
         reference_model: bool = True,
         saturation_aware: bool = False,
         freeze_under_saturation: Freeze = "none",
-        h_leakage: float | list[float] = 0.0,
-        h_bound: float | list[float] | None = None,
+        h_leakage: Annotated[float | list[float], PerRun()] = 0.0,
+        h_bound: Annotated[float | list[float] | None, PerRun()] = None,
         observer_feed: Feed = "network",
-        allocation_weights: list[float] | None = None,
+        allocation_weights: Annotated[list[float] | None, PerRun()] = None,
     ):
         n = vehicle.n
         self.k = gain(k, n, "controller.k")
         if np.any(self.k <= 0):
             raise ValueError(f"controller.k: must be > 0, got {self.k.tolist()}")
-        self.reaching_exponent = float(reaching_exponent)
-        if not 0.0 < self.reaching_exponent <= 1.0:
-            raise ValueError(f"controller.reaching_exponent: must lie in (0, 1], got {reaching_exponent!r}")
-        reaching = (ConstantExponential(self.k, 0.0) if self.reaching_exponent == 1.0
-                    else PowerRate(self.k, self.reaching_exponent))
+        self.reaching_exponent = number("controller.reaching_exponent", reaching_exponent, gt=0.0, le=1.0)  # or per run (B, 1)
+        linear = np.asarray(self.reaching_exponent) == 1.0
+        if linear.any() and not linear.all():
+            raise ValueError("controller.reaching_exponent: the runs of one batch must all be 1 (linear law) or all below 1")
+        reaching = ConstantExponential(self.k, 0.0) if linear.all() else PowerRate(self.k, self.reaching_exponent)
         self.Gamma_h = gain(Gamma_h, n, "controller.Gamma_h")
-        self.h_exponent = float(h_exponent)
-        if not (np.isfinite(self.h_exponent) and self.h_exponent > 0):
-            raise ValueError(f"controller.h_exponent: must be > 0, got {h_exponent!r}")
+        self.h_exponent = number("controller.h_exponent", h_exponent, gt=0.0)
         self.phi = gain(phi, n, "controller.phi")
         if robust not in ("adaptive", "known_bound"):
             raise ValueError(f"controller.robust: must be 'adaptive' or 'known_bound', got {robust!r}")

@@ -30,9 +30,10 @@ from typing import NamedTuple
 import numpy as np
 
 from ..contracts import Observer  # the contract (re-exported here)
+from ..parameters import is_per_run, number
 from ..vehicle.model import VehicleModel
 
-__all__ = ["Estimate", "Observer", "nominal_acceleration", "input_gain"]
+__all__ = ["Estimate", "Observer", "nominal_acceleration", "input_gain", "gain_matrix"]
 
 
 class Estimate(NamedTuple):
@@ -70,3 +71,30 @@ def nominal_acceleration(vehicle: VehicleModel, eta: np.ndarray, eta_dot: np.nda
     body = np.einsum("ij,...j->...i", vehicle.thrusters.B, u) - inertial_to_body_force(eta, vehicle.embed(f_eta))
     nu_dot = np.einsum("ij,...j->...i", vehicle.M_inv, body)
     return vehicle.select(body_to_inertial(eta, nu_dot))
+
+
+def gain_matrix(name: str, value, n: int) -> np.ndarray:
+    """An observer gain matrix (..., n, n): a scalar (g I), n values (diagonal) or an n×n matrix.
+
+    Per-run values (`auvftc.parameters`, batch axis first) may take any of the three
+    forms: (B, 1) scalars, (B, n) diagonals or (B, n, n) matrices; they give (B, n, n).
+    Otherwise a 2-D array is always one n×n matrix (a batch of per-DOF gains is given
+    as batched diagonal matrices). Finite entries; the input is never mutated.
+    """
+    batched = is_per_run(value)
+    try:
+        g = np.array(number(name, value), dtype=float)
+    except ValueError:
+        raise ValueError(f"{name}: expected a number, {n} numbers or an {n}×{n} matrix, got {value!r}") from None
+    core = g.shape[1:] if batched else g.shape
+    if core in ((), (1,)):
+        return g.reshape(g.shape[:1] + (1, 1) if batched else ()) * np.eye(n)
+    if len(core) == 1:
+        if core != (n,):
+            raise ValueError(f"{name}: expected a scalar, {n} values (one per active DOF) or an {n}×{n} matrix, got {core[0]} values")
+        out = np.zeros(g.shape + (n,))  # diag(g), per run
+        out[..., np.arange(n), np.arange(n)] = g
+        return out
+    if g.shape[-2:] != (n, n):
+        raise ValueError(f"{name}: expected a scalar, {n} values (one per active DOF) or an {n}×{n} matrix (..., {n}, {n}), got shape {g.shape}")
+    return g

@@ -21,11 +21,12 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
-from typing import Literal
+from typing import Annotated, Literal
 
 import numpy as np
 import scipy.linalg
 
+from ..parameters import PerRun, number, per_dof
 from ..rotations import wrap_angle
 from ..vehicle.model import VehicleModel
 from .base import Estimate, input_gain
@@ -135,23 +136,13 @@ def _injection_scale(norm, rho2, c1, h1_dot, boundary_layer) -> np.ndarray:
 
 
 def _per_dof(value, n: int, name: str, *, positive: bool) -> np.ndarray:
-    g = np.array(value, dtype=float)
-    if g.ndim == 0:
-        g = np.full(n, float(g))
-    if g.shape[-1] != n:
-        raise ValueError(f"{name}: expected a scalar or {n} values (one per active DOF), got shape {g.shape}")
-    bad = (g <= 0) if positive else (g < 0)
-    if not np.all(np.isfinite(g)) or np.any(bad):
-        raise ValueError(f"{name}: values must be finite and {'positive' if positive else 'non-negative'}, got {g.tolist()}")
+    g = per_dof(name, value, n, **({"gt": 0.0} if positive else {"ge": 0.0}))
     g.flags.writeable = False
     return g
 
 
 def _scalar(value, name: str, *, positive: bool) -> np.ndarray:
-    g = np.array(value, dtype=float)
-    bad = (g <= 0) if positive else (g < 0)
-    if not np.all(np.isfinite(g)) or np.any(bad):
-        raise ValueError(f"{name}: must be finite and {'positive' if positive else 'non-negative'}, got {g.tolist()}")
+    g = np.array(number(name, value, **({"gt": 0.0} if positive else {"ge": 0.0})), dtype=float)
     g.flags.writeable = False
     return g
 
@@ -248,22 +239,19 @@ class AdaptiveMIMOESO:
     context = ("vehicle", "dt")  # build context (auvftc.contracts)
 
     disturbance_kind = "lumped_acceleration"
-    #: merged-batch scalars (scenario.batch) are (B,) arrays, like the gains' batch dims (one γ2, c1,
-    #: δ, σ, d0 per run, acting on ‖Ỹ‖ and ρ̂2 of shape (B,))
-    batch_rank = 0
 
     def __init__(
         self,
         vehicle: VehicleModel,
         dt: float,
-        w0: float | list[float] = 1.5,
-        gamma2: float = 1.5,
-        c1: float = 0.8,
+        w0: Annotated[float | list[float], PerRun()] = 1.5,
+        gamma2: Annotated[float, PerRun(0)] = 1.5,
+        c1: Annotated[float, PerRun(0)] = 0.8,
         adaptive: bool = True,
         substeps: int = 10,
-        boundary_layer: float = 0.0,
-        rho2_leakage: float = 0.0,
-        rho2_dead_zone: float = 0.0,
+        boundary_layer: Annotated[float, PerRun(0)] = 0.0,
+        rho2_leakage: Annotated[float, PerRun(0)] = 0.0,
+        rho2_dead_zone: Annotated[float, PerRun(0)] = 0.0,
         injection_scheme: Literal["explicit", "implicit"] = "implicit",
     ):
         self.vehicle = vehicle
@@ -279,9 +267,7 @@ class AdaptiveMIMOESO:
         if isinstance(substeps, bool) or int(substeps) != substeps or substeps < 1:
             raise ValueError(f"substeps: must be an integer ≥ 1, got {substeps!r}")
         self.substeps = int(substeps)
-        if not (math.isfinite(boundary_layer) and boundary_layer >= 0):
-            raise ValueError(f"boundary_layer: must be finite and ≥ 0, got {boundary_layer!r}")
-        self.boundary_layer = float(boundary_layer)
+        self.boundary_layer = number("boundary_layer", boundary_layer, ge=0.0)
         self.rho2_leakage = _scalar(rho2_leakage, "rho2_leakage", positive=False)
         self.rho2_dead_zone = _scalar(rho2_dead_zone, "rho2_dead_zone", positive=False)
         if injection_scheme not in ("explicit", "implicit"):

@@ -13,10 +13,11 @@ the true plant uses Fossen's relative-motion model (`auvftc.vehicle.model`).
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 import numpy as np
 
+from ..parameters import PerRun, number, per_dof
 from ..rotations import body_to_inertial, wrap_angle
 from ..controllers.sliding.switching import sig
 from ..vehicle.model import VehicleModel
@@ -72,12 +73,8 @@ def adaptive_gains(R, C1, C2, C3, C4, scaling: str = "printed") -> tuple[np.ndar
 
 
 def _positive(name: str, value, *, strict: bool = True) -> np.ndarray:
-    try:
-        a = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: must be a number, got {value!r}") from None
-    if not np.all(np.isfinite(a)) or (np.any(a <= 0) if strict else np.any(a < 0)):
-        raise ValueError(f"{name}: must be finite and {'> 0' if strict else '>= 0'}, got {a.tolist()}")
+    """A read-only array of a number (> 0, or ≥ 0 without `strict`), or of per-run numbers."""
+    a = np.array(number(name, value, **({"gt": 0.0} if strict else {"ge": 0.0})), dtype=float)
     a.setflags(write=False)
     return a
 
@@ -168,28 +165,24 @@ class AdaptiveFiniteTimeESO:
     """
 
     disturbance_kind = "lumped_acceleration"
-    #: merged-batch scalars (scenario.batch) are (B,) arrays, like the gains' batch dims above
-    #: (one C1…C4, β1, k, ε0, R0, R_max per run); the boundary layer acts on e1 (B, n)
-    batch_rank = 0
-    batch_ranks = {"sig_delta": 1}
 
     def __init__(
         self,
         vehicle: VehicleModel,
         dt: float,
-        A: float | list[float] | None = None,
-        C1: float = 1.0,
-        C2: float = 1.2,
-        C3: float = 1.2,
-        C4: float = 3.0,
-        beta1: float = 0.7,
-        k: float = 0.09,
-        eps0: float = 1e-5,
-        R0: float = 1.0,
+        A: Annotated[float | list[float] | None, PerRun()] = None,
+        C1: Annotated[float, PerRun(0)] = 1.0,
+        C2: Annotated[float, PerRun(0)] = 1.2,
+        C3: Annotated[float, PerRun(0)] = 1.2,
+        C4: Annotated[float, PerRun(0)] = 3.0,
+        beta1: Annotated[float, PerRun(0)] = 0.7,
+        k: Annotated[float, PerRun(0)] = 0.09,
+        eps0: Annotated[float, PerRun(0)] = 1e-5,
+        R0: Annotated[float, PerRun(0)] = 1.0,
         gain_scaling: Literal["printed", "proof"] = "printed",
         velocity: Literal["measured", "difference"] = "measured",
-        sig_delta: float = 0.0,
-        R_max: float | None = None,
+        sig_delta: Annotated[float, PerRun()] = 0.0,
+        R_max: Annotated[float | None, PerRun(0)] = None,
         check_conditions: bool = True,
     ):
         self.vehicle = vehicle
@@ -197,11 +190,7 @@ class AdaptiveFiniteTimeESO:
         self.dt = float(_positive("dt", dt))
         if A is None:
             A = [TABLE1_A[i] for i in vehicle.dofs]
-        A_arr = _positive("A", A)
-        if A_arr.ndim == 0:
-            A_arr = np.full(n, float(A_arr))
-        if A_arr.shape[-1] != n:
-            raise ValueError(f"A: expected a scalar or {n} values (one per active DOF), got shape {A_arr.shape}")
+        A_arr = per_dof("A", A, n, gt=0.0)  # (n,), or per run (B, n)
         A_arr.setflags(write=False)
         self.A = A_arr
         self.C1, self.C2, self.C3, self.C4 = (_positive(nm, v) for nm, v in (("C1", C1), ("C2", C2), ("C3", C3), ("C4", C4)))
@@ -220,7 +209,7 @@ class AdaptiveFiniteTimeESO:
         self.velocity = velocity
         #: what `simulation.run_loop` must pass as y: [η, ν] ("state") or η ("pose")
         self.measures = "state" if velocity == "measured" else "pose"
-        self.sig_delta = float(_positive("sig_delta", sig_delta, strict=False))
+        self.sig_delta = number("sig_delta", sig_delta, ge=0.0)  # a number, or per run (B, 1)
         if R_max is not None:
             R_max = _positive("R_max", R_max)
             if np.any(R_max < self.R0):

@@ -18,13 +18,14 @@ Fossen's relative-motion model (`auvftc.vehicle.model`).
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 import numpy as np
 
+from ..parameters import PerRun, number, per_dof
 from ..rotations import wrap_angle
 from ..vehicle.model import VehicleModel
-from .base import Estimate, input_gain, nominal_acceleration
+from .base import Estimate, gain_matrix, input_gain, nominal_acceleration
 
 __all__ = ["HighGainObserver"]
 
@@ -39,42 +40,13 @@ def _mv(A: np.ndarray, x: np.ndarray) -> np.ndarray:
 
 
 def _gain_matrix(value, n: int, name: str) -> np.ndarray:
-    """A gain matrix (..., n, n) from a scalar (g I), n values (diag) or an n×n matrix (or a batch of them).
-
-    Per-DOF batched gains are given as batched diagonal matrices (..., n, n); a 2-D
-    array is always read as one n×n matrix. The input is copied, never mutated.
-    """
-    try:
-        g = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a number, {n} numbers or an {n}×{n} matrix, got {value!r}") from None
-    if g.ndim == 0:
-        g = g * np.eye(n)
-    elif g.ndim == 1:
-        if g.shape != (n,):
-            raise ValueError(f"{name}: expected a scalar, {n} values (one per active DOF) or an {n}×{n} matrix, got {g.shape[0]} values")
-        g = np.diag(g)
-    elif g.shape[-2:] != (n, n):
-        raise ValueError(f"{name}: expected a scalar, {n} values (one per active DOF) or an {n}×{n} matrix (..., {n}, {n}), got shape {g.shape}")
-    if not np.all(np.isfinite(g)):
-        raise ValueError(f"{name}: gains must be finite, got {g.tolist()}")
-    return g
+    """A gain matrix (..., n, n) from a scalar (g I), n values (diag) or an n×n matrix (`base.gain_matrix`)."""
+    return gain_matrix(name, value, n)
 
 
 def _dof_vector(value, n: int, name: str, *, positive: bool = False) -> np.ndarray:
-    """A per-DOF parameter (..., n) from a scalar or n values (may carry batch dims); finite and ≥ 0 (> 0)."""
-    try:
-        g = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a number or {n} numbers, got {value!r}") from None
-    if g.ndim == 0:
-        g = np.full(n, float(g))
-    if g.shape[-1] != n:
-        raise ValueError(f"{name}: expected a scalar or {n} values (one per active DOF), got shape {g.shape}")
-    bad = ~np.isfinite(g) | ((g <= 0) if positive else (g < 0))
-    if np.any(bad):
-        raise ValueError(f"{name}: values must be finite and {'> 0' if positive else '≥ 0'}, got {g.tolist()}")
-    return g
+    """A per-DOF parameter (..., n) from a scalar or n values, finite and ≥ 0 (> 0) (`parameters.per_dof`)."""
+    return per_dof(name, value, n, **({"gt": 0.0} if positive else {"ge": 0.0}))
 
 
 def _is_diagonal(A: np.ndarray) -> bool:
@@ -266,9 +238,9 @@ class HighGainObserver(_PoseVelocityObserver):
         self,
         vehicle: VehicleModel,
         dt: float,
-        L1: float | list[float] | list[list[float]] | None = None,
-        L2: float | list[float] | list[list[float]] | None = None,
-        eps_h: float = 0.05,
+        L1: Annotated[float | list[float] | list[list[float]] | None, PerRun()] = None,
+        L2: Annotated[float | list[float] | list[list[float]] | None, PerRun()] = None,
+        eps_h: Annotated[float, PerRun(2)] = 0.05,
         drift: Literal["nominal", "none"] = "nominal",
     ):
         self._setup(vehicle, dt, drift)
@@ -276,13 +248,7 @@ class HighGainObserver(_PoseVelocityObserver):
         default = [(_HGO_ANGULAR_DEFAULT if d >= 3 else _HGO_LINEAR_DEFAULT) for d in vehicle.dofs]
         self.L1 = _gain_matrix(default if L1 is None else L1, n, "L1")
         self.L2 = _gain_matrix(default if L2 is None else L2, n, "L2")
-        try:
-            eps = np.array(eps_h, dtype=float)
-        except (TypeError, ValueError):
-            raise ValueError(f"eps_h: must be a number > 0, got {eps_h!r}") from None
-        if eps.ndim > 0 or not (np.isfinite(eps) and eps > 0):
-            raise ValueError(f"eps_h: must be a number > 0, got {eps_h!r}")
-        self.eps_h = float(eps)
+        self.eps_h = number("eps_h", eps_h, gt=0.0)  # a number, or per run (B, 1, 1) against L (..., n, n)
         for name, g in (("L1", self.L1), ("L2", self.L2)):
             if _is_diagonal(g) and np.any(np.diagonal(g, axis1=-2, axis2=-1) <= 0):
                 raise ValueError(f"{name}: diagonal gains must be > 0 (A_e Hurwitz needs l₁, l₂ > 0 per DOF), got {np.diagonal(g, axis1=-2, axis2=-1).tolist()}")

@@ -55,6 +55,8 @@ from typing import Literal, NamedTuple
 
 import numpy as np
 
+from ..parameters import number
+
 __all__ = ["ObserverLMISolution", "solve_observer_lmi", "check_lmi", "observer_matrices", "expand_p"]
 
 Structure = Literal["full", "block_diagonal"]
@@ -82,7 +84,8 @@ def _frozen(a) -> np.ndarray:
 
 
 def _vector(name: str, value, n: int | None = None) -> np.ndarray:
-    v = np.atleast_1d(np.asarray(value, dtype=float))
+    """A scalar or one value per DOF (one run: the LMI is designed per run), finite (`parameters.number`)."""
+    v = np.atleast_1d(np.asarray(number(name, value), dtype=float))
     if v.ndim != 1:
         raise ValueError(f"{name}: expected a scalar or one value per DOF, got shape {v.shape}")
     if n is not None and v.shape[0] != n:
@@ -90,8 +93,6 @@ def _vector(name: str, value, n: int | None = None) -> np.ndarray:
             v = np.full(n, v[0])
         else:
             raise ValueError(f"{name}: expected a scalar or {n} values, got {v.shape[0]}")
-    if not np.all(np.isfinite(v)):
-        raise ValueError(f"{name}: entries must be finite, got {v.tolist()}")
     return v
 
 

@@ -73,14 +73,15 @@ Only the true plant uses Fossen's relative-motion model (`auvftc.vehicle.model`)
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 import numpy as np
 
+from ..parameters import PerRun, number, per_dof
 from ..rotations import wrap_angle
 from ..vehicle.model import VehicleModel
 from ..controllers.sliding.switching import sig
-from .base import Estimate, input_gain, nominal_acceleration
+from .base import Estimate, gain_matrix, input_gain, nominal_acceleration
 from .lmi import check_lmi, solve_observer_lmi
 
 __all__ = ["SlidingModeObserver", "AdaptiveSlidingModeObserver", "sig"]
@@ -91,32 +92,13 @@ def _mv(A: np.ndarray, x: np.ndarray) -> np.ndarray:
 
 
 def _per_dof(name: str, value, n: int, *, positive: bool = False, nonneg: bool = False) -> np.ndarray:
-    """A diagonal gain: a scalar or n values (..., n) (batch dims allowed)."""
-    g = np.array(value, dtype=float)
-    if g.ndim == 0:
-        g = np.full(n, float(g))
-    if g.shape[-1] != n:
-        raise ValueError(f"{name}: expected a scalar or {n} values (one per active DOF), got shape {g.shape}")
-    if not np.all(np.isfinite(g)):
-        raise ValueError(f"{name}: entries must be finite, got {g.tolist()}")
-    if positive and np.any(g <= 0):
-        raise ValueError(f"{name}: entries must be > 0, got {g.tolist()}")
-    if nonneg and np.any(g < 0):
-        raise ValueError(f"{name}: entries must be >= 0, got {g.tolist()}")
-    return g
+    """A diagonal gain: a scalar or n values, (n,) or per run (B, n) (`auvftc.parameters.per_dof`)."""
+    return per_dof(name, value, n, **({"gt": 0.0} if positive else {"ge": 0.0} if nonneg else {}))
 
 
 def _matrix(name: str, value, n: int, *, spd: bool = False, nonneg: bool = False) -> np.ndarray:
-    """A gain matrix: a scalar (c I), n values (diagonal) or an n×n matrix (..., n, n)."""
-    g = np.array(value, dtype=float)
-    if g.ndim == 0:
-        g = float(g) * np.eye(n)
-    elif g.ndim == 1:
-        if g.shape[0] != n:
-            raise ValueError(f"{name}: expected a scalar, {n} values or an {n}x{n} matrix, got shape {g.shape}")
-        g = np.diag(g)
-    elif g.shape[-2:] != (n, n):
-        raise ValueError(f"{name}: expected a scalar, {n} values or an {n}x{n} matrix, got shape {g.shape}")
+    """A gain matrix (`base.gain_matrix`), optionally symmetric positive definite or entrywise ≥ 0."""
+    g = gain_matrix(name, value, n)
     if not np.all(np.isfinite(g)):
         raise ValueError(f"{name}: entries must be finite")
     if spd:
@@ -172,10 +154,7 @@ class _PositionObserverBase:
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"dt: must be > 0, got {dt}")
         self.dt = dt
-        delta = float(delta)
-        if not (np.isfinite(delta) and delta >= 0):
-            raise ValueError(f"delta: boundary layer must be >= 0, got {delta}")
-        self.delta = delta
+        self.delta = number("delta", delta, ge=0.0)  # boundary layer: a number, or per run (B, 1)
         if initial_estimate not in ("measurement", "zero"):
             raise ValueError(f"initial_estimate: must be 'measurement' or 'zero', got {initial_estimate!r}")
         self.initial_estimate = initial_estimate
@@ -275,23 +254,21 @@ class SlidingModeObserver(_PositionObserverBase):
     """
 
     disturbance_kind = None
-    #: ‖P‖ of a merged batch (scenario.batch) is one number per run, (B,)
-    batch_ranks = {"P_norm": 0}
 
     def __init__(
         self,
         vehicle: VehicleModel,
         dt: float,
-        T2: float | list[float] = 1.2,
-        L1: float | list[float] = 3.7122,
-        L2: float | list[float] = -2.0383,
-        rho: float | list[float] = 0.2,
-        P: list[list[float]] | None = None,
+        T2: Annotated[float | list[float], PerRun()] = 1.2,
+        L1: Annotated[float | list[float], PerRun()] = 3.7122,
+        L2: Annotated[float | list[float], PerRun()] = -2.0383,
+        rho: Annotated[float | list[float], PerRun()] = 0.2,
+        P: Annotated[list[list[float]] | None, PerRun()] = None,
         gains: Literal["given", "lmi"] = "given",
         sigma: float = 0.5,
         eps_o: float = 1.0,
         Q_o: float | list[float] | list[list[float]] = 0.0,
-        delta: float = 0.0,
+        delta: Annotated[float, PerRun()] = 0.0,
         initial_estimate: Literal["measurement", "zero"] = "measurement",
     ):
         self._init_common(vehicle, dt, delta, initial_estimate)
@@ -387,24 +364,24 @@ class AdaptiveSlidingModeObserver(_PositionObserverBase):
         self,
         vehicle: VehicleModel,
         dt: float,
-        T2: float | list[float] = 1.0,
-        L1: float | list[float] = 2.5,
-        L2: float | list[float] = -0.222,
-        P1: float | list[float] | list[list[float]] = 1.1546,
-        P2: float | list[float] | list[list[float]] = 1.4845,
-        rho1: float | list[float] | list[list[float]] | None = None,
-        rho2: float | list[float] = 50.0,
-        kappa_alpha: float | list[float] = 20.5,
-        alpha_varpi: float | list[float] | None = None,
-        vartheta: float = 0.8,
+        T2: Annotated[float | list[float], PerRun()] = 1.0,
+        L1: Annotated[float | list[float], PerRun()] = 2.5,
+        L2: Annotated[float | list[float], PerRun()] = -0.222,
+        P1: Annotated[float | list[float] | list[list[float]], PerRun()] = 1.1546,
+        P2: Annotated[float | list[float] | list[list[float]], PerRun()] = 1.4845,
+        rho1: Annotated[float | list[float] | list[list[float]] | None, PerRun()] = None,
+        rho2: Annotated[float | list[float], PerRun()] = 50.0,
+        kappa_alpha: Annotated[float | list[float], PerRun()] = 20.5,
+        alpha_varpi: Annotated[float | list[float] | None, PerRun()] = None,
+        vartheta: Annotated[float, PerRun()] = 0.8,
         v2_exponent: Literal["2vartheta-1", "vartheta"] = "2vartheta-1",
         gains: Literal["given", "lmi"] = "given",
         sigma: float = 2.0,
         sigma_reading: Literal["bound", "lipschitz"] = "bound",
         eps_o: float = 2.0,
         Q_o: float | list[float] | list[list[float]] = 1.0,
-        delta: float = 0.0,
-        adaptation_deadzone: float = 0.0,
+        delta: Annotated[float, PerRun()] = 0.0,
+        adaptation_deadzone: Annotated[float, PerRun()] = 0.0,
         initial_estimate: Literal["measurement", "zero"] = "measurement",
     ):
         self._init_common(vehicle, dt, delta, initial_estimate)
@@ -446,18 +423,15 @@ class AdaptiveSlidingModeObserver(_PositionObserverBase):
         if alpha_varpi is None:
             alpha_varpi = [0.125 if d < 3 else 0.05 for d in vehicle.dofs]
         self.alpha_varpi = _per_dof("alpha_varpi", alpha_varpi, n, nonneg=True)
-        vartheta = float(vartheta)
-        if not (0.5 <= vartheta <= 1.0):
+        vartheta = number("vartheta", vartheta)
+        if not np.all((0.5 <= np.asarray(vartheta)) & (np.asarray(vartheta) <= 1.0)):
             raise ValueError(f"vartheta: must be in [0.5, 1], got {vartheta}")
         self.vartheta = vartheta
         if v2_exponent not in ("2vartheta-1", "vartheta"):
             raise ValueError(f"v2_exponent: must be '2vartheta-1' or 'vartheta', got {v2_exponent!r}")
         self.v2_exponent = v2_exponent
         self._a2 = 2.0 * vartheta - 1.0 if v2_exponent == "2vartheta-1" else vartheta
-        dz = float(adaptation_deadzone)
-        if not (np.isfinite(dz) and dz >= 0):
-            raise ValueError(f"adaptation_deadzone: must be >= 0, got {adaptation_deadzone}")
-        self.adaptation_deadzone = dz
+        self.adaptation_deadzone = number("adaptation_deadzone", adaptation_deadzone, ge=0.0)
         self._K1 = self.rho1 @ np.linalg.inv(self.P1)  # ρ₁ P₁⁻¹
         self._gain_batch = np.broadcast_shapes(
             self.T2.shape[:-1], self.L1.shape[:-1], self.L2.shape[:-1], self._K1.shape[:-2],
@@ -473,7 +447,7 @@ class AdaptiveSlidingModeObserver(_PositionObserverBase):
         d = self.delta
         if type(d) is float:
             return np.sign(x) if d == 0.0 else x / (np.abs(x) + d)
-        # per-run δ of a merged batch (scenario.batch), (B, 1): the runs with δ = 0 keep sgn
+        # per-run δ (B, 1): the runs with δ = 0 keep sgn
         return np.where(d > 0.0, x / (np.abs(x) + d), np.sign(x))
 
     def _rates(self, d1, model, h):

@@ -13,10 +13,11 @@ Fossen's relative-motion model (`auvftc.vehicle.model`).
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 import numpy as np
 
+from ..parameters import PerRun, number
 from ..controllers.sliding.switching import sig
 from ..vehicle.model import VehicleModel
 from .high_gain import _block2, _check_error_matrix, _dof_vector, _gain_matrix, _is_diagonal, _mv, _PoseVelocityObserver
@@ -88,13 +89,13 @@ class TerminalSlidingModeObserver(_PoseVelocityObserver):
         self,
         vehicle: VehicleModel,
         dt: float,
-        T2: float | list[float] | list[list[float]] = 1.0,
-        L1: float | list[float] | list[list[float]] = 2.5,
-        L2: float | list[float] | list[list[float]] = -0.222,
-        a: float = 0.5,
-        b: float | list[float] = 2.5,
-        c: float | list[float] = 0.1,
-        boundary_layer: float | list[float] | None = None,
+        T2: Annotated[float | list[float] | list[list[float]], PerRun()] = 1.0,
+        L1: Annotated[float | list[float] | list[list[float]], PerRun()] = 2.5,
+        L2: Annotated[float | list[float] | list[list[float]], PerRun()] = -0.222,
+        a: Annotated[float, PerRun()] = 0.5,
+        b: Annotated[float | list[float], PerRun()] = 2.5,
+        c: Annotated[float | list[float], PerRun()] = 0.1,
+        boundary_layer: Annotated[float | list[float] | None, PerRun()] = None,
         drift: Literal["nominal", "none"] = "nominal",
     ):
         self._setup(vehicle, dt, drift)
@@ -108,13 +109,7 @@ class TerminalSlidingModeObserver(_PoseVelocityObserver):
                 raise ValueError(f"T2: entries must be > 0, got {np.diagonal(self.T2, axis1=-2, axis2=-1).tolist()}")
         elif np.any(ev.real <= 0) or np.any(np.abs(ev.imag) > 1e-12 * np.maximum(1.0, np.abs(ev))):
             raise ValueError(f"T2: eigenvalues must be real and > 0, got {ev.tolist()}")
-        try:
-            a_ = float(a)
-        except (TypeError, ValueError):
-            raise ValueError(f"a: must be a number in (0, 1], got {a!r}") from None
-        if not (0 < a_ <= 1):
-            raise ValueError(f"a: the fractional exponent must be in (0, 1], got {a_}")
-        self.a = a_
+        self.a = number("a", a, gt=0.0, le=1.0)  # the fractional exponent: a number, or per run (B, 1)
         self.b = _dof_vector(b, n, "b")
         self.c = _dof_vector(c, n, "c")
         self.boundary_layer = None if boundary_layer is None else _dof_vector(boundary_layer, n, "boundary_layer", positive=True)

@@ -12,7 +12,7 @@ from pydantic import ValidationError
 from .schema import ScenarioModel
 from .yamlio import ScenarioError, format_path, line_of, load_yaml_with_lines
 
-__all__ = ["Scenario", "ScenarioError", "load_scenario", "list_scenarios", "scenario_from_text", "simulate"]
+__all__ = ["Scenario", "ScenarioError", "load_scenario", "list_scenarios", "scenario_from_text", "scenario_from_data", "simulate"]
 
 
 @dataclass
@@ -27,13 +27,23 @@ class Scenario:
 
     model: ScenarioModel
     file: str
-    text: str
+    source: str | None  # the YAML text; None for a scenario made from data (`scenario_from_data`)
     lines: dict = field(default_factory=dict, repr=False)
     folder: str | None = None  # relative file names in the scenario (vehicle, tables) are resolved against it
+    data: dict | None = field(default=None, repr=False)  # the mapping it was validated from, without a text
 
     @property
     def name(self) -> str:
         return self.model.name
+
+    @property
+    def text(self) -> str:
+        """The scenario as YAML: the text it was read from, or (made from data) that data written out."""
+        if self.source is None:
+            import yaml
+
+            self.source = yaml.safe_dump(self.data, sort_keys=False, allow_unicode=True)
+        return self.source
 
     def error(self, message: str, path=()) -> ScenarioError:
         return ScenarioError(message, file=self.file, path=tuple(path), line=line_of(self.lines, tuple(path)))
@@ -137,6 +147,26 @@ def scenario_from_text(
         if check_memory:
             check_log_size(sc, built.nominal.m)
     return sc
+
+
+def scenario_from_data(data: dict, file: str = "<scenario>", *, folder: str | None = None) -> Scenario:
+    """Validate scenario data (a mapping, as a scenario file would parse to) without a YAML text.
+
+    For programs that make many scenarios from numbers (campaigns): no text is written and
+    parsed back; errors name `file` and the key (no line numbers). Components are not built
+    here (`scenario.build` does, and reports what it rejects). `Scenario.text` writes the
+    data out when something asks for it.
+    """
+    if not isinstance(data, dict):
+        raise ScenarioError("a scenario must be a mapping of keys to values", file=file)
+    stub = Scenario(ScenarioModel.model_construct(), file, None, {}, folder, data)
+    try:
+        model = ScenarioModel.model_validate(data)
+    except ValidationError as exc:
+        from .build import pydantic_error
+
+        raise pydantic_error(exc, stub) from None
+    return Scenario(model, file, None, {}, folder, data)
 
 
 def load_scenario(path_or_name: str | Path) -> Scenario:

@@ -21,9 +21,10 @@ from ..simulation import DivergenceLimits, Result, Timing, run_loop
 from ..vehicle import DOF_NAMES, VehicleModel, load_vehicle
 from ..contracts import BuildContext, ContractError, check_instance, declared
 from .registry import PLUGIN_ERRORS, REGISTRIES
-from .yamlio import ScenarioError, parse_path
+from ..parameters import per_run_declarations, stack_values
+from .yamlio import ScenarioError, format_path, parse_path
 
-__all__ = ["Built", "build", "pydantic_error", "compute_metrics", "event_onsets", "log_bytes", "check_log_size", "memory_limit",
+__all__ = ["Built", "build", "assemble", "merge_parameters", "NotBatchable", "varies_per_run", "pydantic_error", "compute_metrics", "event_onsets", "log_bytes", "check_log_size", "memory_limit",
            "resolve_file", "resolve_paths", "kept_diagnostics"]
 
 MEMORY_ENV = "AUVFTC_MAX_MEMORY"  # GB; the CLI's --max-memory sets it (also for local campaign workers)
@@ -164,6 +165,11 @@ class Built:
     measurement_filter: Any = None
     feedback: str = "true-state"
     observer: Any = None
+    runs: list = None  # the scenarios built together (B of a batch; [scenario] for a single run)
+
+    def __post_init__(self):
+        if self.runs is None:
+            self.runs = [self.scenario]
 
     def run(self, progress=None) -> Result:
         m = self.scenario.model
@@ -255,16 +261,20 @@ def compute_metrics(res: Result, settings, onsets=None, u_limits=None) -> dict[s
     return out
 
 
-def event_onsets(built: "Built", kinds) -> list[float]:
-    """Onset times (s) of one scenario's events of the given kinds (``metrics.fault_events``)."""
-    out: list[float] = []
+def event_onsets(built: "Built", kinds) -> np.ndarray:
+    """Onset times (s) of the events of the given kinds (``metrics.fault_events``): (k,) for a
+    single run, (B, k) for a batch."""
+    out: list = []
     if "thruster_faults" in kinds:
-        out += [float(f.onset) for f in built.actuators.faults]
+        out += [f.onset for f in built.actuators.faults]
     if "sensor_faults" in kinds and built.sensors is not None:
-        out += [float(f.onset) for f in built.sensors.faults]
+        out += [f.onset for f in built.sensors.faults]
     if "disturbances" in kinds and built.environment is not None:
-        out += [float(d.onset) for d in built.environment.disturbances if getattr(d, "onset", None) is not None]
-    return out
+        out += [d.onset for d in built.environment.disturbances if getattr(d, "onset", None) is not None]
+    B = len(built.runs)
+    cols = [np.broadcast_to(np.asarray(x, dtype=float).reshape(-1), (B,)) for x in out]
+    a = np.stack(cols, axis=-1) if cols else np.zeros((B, 0))
+    return a[0] if B == 1 and not isinstance(built.plant, list) else a
 
 
 def fault_tolerance_metrics(res: Result, settings, onsets, u_limits, names) -> dict[str, Any]:
@@ -308,15 +318,115 @@ def fault_tolerance_metrics(res: Result, settings, onsets, u_limits, names) -> d
     return out
 
 
-def _construct(scenario, kind: str, spec, path: tuple, **context):
-    """Build one registered component from its spec; errors name the key path and line.
+class NotBatchable(ValueError):
+    """The runs of a batch differ in structure (the named key), not only in per-run numbers."""
 
-    `context` holds the `BuildContext` parts this kind of component can have (the nominal
-    vehicle, dt, a random stream); the component receives exactly those its class declares.
+
+def _where(path: tuple) -> str:
+    return format_path(path) if path else "scenario"
+
+
+def _equal(a, b) -> bool:
+    """Equality of validated parameter values (plain numbers, strings, lists, None; NaN equals NaN)."""
+    if type(a) is not type(b):
+        return False
+    if isinstance(a, float):
+        return a == b or (a != a and b != b)
+    if isinstance(a, (list, tuple)):
+        return len(a) == len(b) and all(_equal(x, y) for x, y in zip(a, b))
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(_equal(a[k], b[k]) for k in a)
+    if isinstance(a, np.ndarray):
+        return a.shape == b.shape and bool(np.array_equal(a, b, equal_nan=a.dtype.kind in "fc"))
+    return bool(a == b)
+
+
+def merge_parameters(cls, values: list[dict], path: tuple) -> dict:
+    """One set of constructor arguments for the B runs' validated `values` of class `cls`.
+
+    A parameter equal in every run is passed as it is; one that differs is stacked along a
+    leading batch axis (`auvftc.parameters.stack_values`) if `cls` declares it `PerRun`,
+    otherwise the runs cannot share a batch (`NotBatchable` naming the key).
+    """
+    first = values[0]
+    if len(values) == 1:
+        return dict(first)
+    decls = per_run_declarations(cls.__init__ if isinstance(cls, type) else cls)
+    out = {}
+    for name, v in first.items():
+        vals = [kw[name] for kw in values]
+        if all(_equal(v, x) for x in vals[1:]):
+            out[name] = v
+            continue
+        where = _where(path + (name,))
+        if name not in decls:
+            shown = next(x for x in vals if not _equal(v, x))
+            raise NotBatchable(f"{where}: differs between runs ({v!r} vs {shown!r}); "
+                               f"{getattr(cls, '__name__', cls)} needs one {name} for the whole batch")
+        try:
+            out[name] = stack_values(vals, decls[name], where)
+        except ValueError as exc:
+            raise NotBatchable(str(exc)) from None
+    return out
+
+
+#: where each kind of component sits in a scenario: key path prefix -> kind (a list index follows "[]")
+_COMPONENT_AT = {
+    ("controller",): "controller", ("observer",): "observer", ("reference",): "reference",
+    ("environment", "current"): "current", ("environment", "disturbances", "[]"): "disturbance",
+    ("actuators", "faults", "[]"): "thruster_fault", ("sensors", "suite", "[]"): "sensor",
+    ("sensors", "faults", "[]"): "sensor_fault", ("sensors", "filter"): "filter",
+}
+#: scenario keys every run of a batch has of its own, whatever their value
+_OWN_PER_RUN = (("seed",), ("name",), ("description",), ("initial",), ("vehicle", "uncertainty"))
+
+
+def varies_per_run(data: dict, path: tuple) -> bool:
+    """May the scenario key `path` (a parsed key path) differ between the runs of one batch?
+
+    True for a run's own keys (seed, initial state, model uncertainty, which each run draws
+    itself) and for a component parameter its class declares `PerRun`
+    (`auvftc.parameters`), read from the component type named in `data` (the scenario as a
+    mapping); False for everything else (structure: timing, limits, types, flags, and
+    parameters not declared per run).
+    """
+    path = tuple(path)
+    if any(path[: len(k)] == k for k in _OWN_PER_RUN):
+        return True
+    if path[:2] == ("reference", "prefilter") and len(path) >= 3:
+        return path[2] in per_run_declarations(ReferenceModel.__init__)
+    for where, kind in _COMPONENT_AT.items():
+        n = len(where)
+        if len(path) > n and all(w == p or (w == "[]" and isinstance(p, int)) for w, p in zip(where, path)):
+            node = data
+            try:
+                for p in path[:n]:
+                    node = node[p]
+            except (KeyError, IndexError, TypeError):
+                return False
+            name = node.get("type", kind) if isinstance(node, dict) else None
+            if name not in REGISTRIES[kind]:
+                return False
+            entry = REGISTRIES[kind].entry(name)
+            fn = entry.cls.__init__ if isinstance(entry.cls, type) else entry.cls
+            return path[n] in per_run_declarations(fn)
+    return False
+
+
+def _construct(runs: list, kind: str, specs: list, path: tuple, **context):
+    """Build one registered component from the spec of each run; errors name the key path and line.
+
+    `runs` are the B scenarios of a batch (one for a single run) and `specs` their specs of
+    this component. Each run's parameters are validated against the schema with its own
+    file and lines; the component is then built once (`merge_parameters`). `context` holds
+    the `BuildContext` parts this kind of component can have (the nominal vehicle, dt, a
+    random stream); the component receives exactly those its class declares.
     """
     reg = REGISTRIES[kind]
-    name = getattr(spec, "type", None) or kind
-    params = spec.params
+    names = [getattr(spec, "type", None) or kind for spec in specs]
+    scenario, name = runs[0], names[0]
+    if any(n != name for n in names[1:]):
+        raise NotBatchable(f"{_where(path + ('type',))}: differs between runs ({name!r} vs {next(n for n in names if n != name)!r})")
     try:
         entry = reg.entry(name)
     except KeyError:
@@ -324,26 +434,40 @@ def _construct(scenario, kind: str, spec, path: tuple, **context):
         if why:  # an installed plug-in claims this name but could not be registered
             raise scenario.error(f"{kind.replace('_', ' ')} type {name!r} is not available: {why}", path + ("type",)) from None
         raise scenario.error(f"unknown {kind.replace('_', ' ')} type {name!r}; choose one of: {', '.join(reg.names())}", path + ("type",)) from None
-    try:
-        kwargs = reg.validate(name, params)
-    except ValidationError as exc:
-        raise pydantic_error(exc, scenario, path) from None
+    values = []
+    for sc, spec in zip(runs, specs):
+        try:
+            values.append(reg.validate(name, spec.params))
+        except ValidationError as exc:
+            raise pydantic_error(exc, sc, path) from None
+    kwargs = merge_parameters(entry.cls, values, path)
     ctx = BuildContext(**context)
     inject = {k: getattr(ctx, k) for k in entry.context}
     absent = [k for k, v in inject.items() if v is None]
     if absent:
         raise scenario.error(f"{kind.replace('_', ' ')} {name!r} declares the build context {', '.join(absent)}, "
                              f"which a {kind.replace('_', ' ')} is not given", path + ("type",))
-    try:
-        obj = entry.cls(**inject, **kwargs)
-    except (ValueError, TypeError) as exc:
-        raise _component_error(scenario, exc, path) from None
+    obj = _call(runs, values, entry.cls, inject, kwargs, path)
     if isinstance(entry.cls, type):
         try:
             check_instance(kind, obj)
         except ContractError as exc:
             raise scenario.error(str(exc), path + ("type",)) from None
     return obj
+
+
+def _call(runs: list, values: list[dict], cls, inject: dict, kwargs: dict, path: tuple):
+    """``cls(**inject, **kwargs)``; a rejected value is reported in the first run that gives it."""
+    try:
+        return cls(**inject, **kwargs)
+    except (ValueError, TypeError) as exc:
+        if len(runs) > 1:  # find the run whose value the component refuses, for its file and line
+            for sc, kw in zip(runs, values):
+                try:
+                    cls(**inject, **kw)
+                except (ValueError, TypeError) as single:
+                    raise _component_error(sc, single, path) from None
+        raise _component_error(runs[0], exc, path) from None
 
 
 def _component_error(scenario, exc: Exception, path: tuple) -> ScenarioError:
@@ -358,12 +482,16 @@ def _component_error(scenario, exc: Exception, path: tuple) -> ScenarioError:
     return scenario.error(text, path)
 
 
-def _check_onset(scenario, obj, path: tuple, duration: float) -> None:
-    """Reject a fault or event that starts at or after the end of the run."""
+def _check_onset(runs: list, obj, path: tuple, duration: float) -> None:
+    """Reject a fault or event that starts at or after the end of the run (in the first run that does)."""
     onset = getattr(obj, "onset", None)
-    if onset is not None and onset >= duration:
-        key = "start" if hasattr(obj, "start") else "onset"
-        raise scenario.error(f"starts at {onset:g} s, at or after the end of the run ({duration:g} s)", path + (key,))
+    if onset is None:
+        return
+    per_run = np.broadcast_to(np.asarray(onset, dtype=float).reshape(-1), (len(runs),)) if np.ndim(onset) else [float(onset)] * len(runs)
+    for sc, t0 in zip(runs, per_run):
+        if t0 >= duration:
+            key = "start" if hasattr(obj, "start") else "onset"
+            raise sc.error(f"starts at {t0:g} s, at or after the end of the run ({duration:g} s)", path + (key,))
 
 
 def _resolve_path(scenario, params: dict) -> dict:
@@ -376,42 +504,88 @@ def _resolve_path(scenario, params: dict) -> dict:
 
 def build(scenario) -> Built:
     """Components of `scenario` (a `Scenario`); raises `ScenarioError` naming key and line."""
-    m = scenario.model
+    return assemble([scenario])
+
+
+def _shared(runs: list, get, path: tuple):
+    """A setting that every run of a batch must share (`NotBatchable` naming it if not)."""
+    first = get(runs[0].model)
+    for sc in runs[1:]:
+        if get(sc.model) != first:
+            raise NotBatchable(f"{_where(path)}: differs between runs; a batch shares its {_where(path)}")
+    return first
+
+
+def _each(runs: list, get, path: tuple) -> list:
+    """The list setting `get` of every run, which must have the same length in each."""
+    lists = [list(get(sc.model)) for sc in runs]
+    if any(len(x) != len(lists[0]) for x in lists[1:]):
+        raise NotBatchable(f"{_where(path)}: has a different number of entries in different runs")
+    return [[x[i] for x in lists] for i in range(len(lists[0]))]
+
+
+def assemble(runs: list) -> Built:
+    """The components of B scenarios that share a structure, each built once (B = 1: `build`).
+
+    Settings that fix the structure (vehicle file, timing, limits, feedback, component
+    types, list lengths, parameters not declared `PerRun`) must be equal in every run
+    (`NotBatchable` names the key otherwise); per-run parameters are stacked along the
+    leading batch axis (`merge_parameters`). Each run keeps its own plant (model
+    uncertainty drawn from its own seed), initial state and seed.
+    """
+    scenario, m, B = runs[0], runs[0].model, len(runs)
     vpath = ("vehicle", "name")
+    vname = _shared(runs, lambda x: x.vehicle.name, vpath)
     try:
-        nominal = load_vehicle(resolve_file(m.vehicle.name, getattr(scenario, "folder", None)))
+        nominal = load_vehicle(resolve_file(vname, getattr(scenario, "folder", None)))
     except ScenarioError as exc:  # the vehicle file itself is malformed: its own file, line and key
         raise scenario.error(f"in vehicle file {exc}", vpath) from None
     except (ValueError, OSError) as exc:
         raise scenario.error(str(exc), vpath) from None
-    seeds = np.random.SeedSequence(m.seed).spawn(2)  # [plant uncertainty, run noise]
-    plant = nominal
-    if m.vehicle.uncertainty is not None:
-        plant = _construct(
-            scenario, "uncertainty", m.vehicle.uncertainty, ("vehicle", "uncertainty"), vehicle=nominal, rng=np.random.default_rng(seeds[0])
-        )
-    timing = Timing(m.timing.duration, m.timing.dt_control, m.timing.substeps)
-    eta0 = np.array(m.initial.eta, dtype=float)
-    nu0 = np.array(m.initial.body_velocity(), dtype=float)
-    for name, x in (("eta", eta0), ("nu" if m.initial.eta_dot is None else "eta_dot", nu0)):
-        for i in range(6):
-            if i not in nominal.dofs and x[i] != 0:
-                active = ", ".join(DOF_NAMES[d] for d in nominal.dofs)
-                raise scenario.error(
-                    f"DOF {DOF_NAMES[i]} is not active for vehicle {nominal.key} (active: {active}); set it to 0",
-                    ("initial", name, i),
-                )
-    if abs(eta0[4]) >= m.limits.max_pitch:
-        raise scenario.error("initial pitch is beyond limits.max_pitch", ("initial", "eta", 4))
-    reference = _construct(scenario, "reference", m.reference, ("reference",))
+    plants = []
+    for sc in runs:
+        seeds = np.random.SeedSequence(sc.model.seed).spawn(2)  # [plant uncertainty, run noise]
+        plant = nominal
+        if sc.model.vehicle.uncertainty is not None:
+            plant = _construct([sc], "uncertainty", [sc.model.vehicle.uncertainty], ("vehicle", "uncertainty"),
+                               vehicle=nominal, rng=np.random.default_rng(seeds[0]))
+        plants.append(plant)
+    if B > 1 and any(p.thrusters is not plants[0].thrusters for p in plants[1:]):
+        raise NotBatchable("vehicle.uncertainty: changes the thrusters between runs; a batch shares its thrusters")
+    t = _shared(runs, lambda x: x.timing, ("timing",))
+    timing = Timing(t.duration, t.dt_control, t.substeps)
+    lim = _shared(runs, lambda x: x.limits, ("limits",))
+    feedback = _shared(runs, lambda x: x.feedback, ("feedback",))
+    eta0s, nu0s = [], []
+    for sc in runs:
+        eta0 = np.array(sc.model.initial.eta, dtype=float)
+        nu0 = np.array(sc.model.initial.body_velocity(), dtype=float)
+        for name, x in (("eta", eta0), ("nu" if sc.model.initial.eta_dot is None else "eta_dot", nu0)):
+            for i in range(6):
+                if i not in nominal.dofs and x[i] != 0:
+                    active = ", ".join(DOF_NAMES[d] for d in nominal.dofs)
+                    raise sc.error(
+                        f"DOF {DOF_NAMES[i]} is not active for vehicle {nominal.key} (active: {active}); set it to 0",
+                        ("initial", name, i),
+                    )
+        if abs(eta0[4]) >= lim.max_pitch:
+            raise sc.error("initial pitch is beyond limits.max_pitch", ("initial", "eta", 4))
+        eta0s.append(eta0)
+        nu0s.append(nu0)
+    eta0, nu0 = (eta0s[0], nu0s[0]) if B == 1 else (np.stack(eta0s), np.stack(nu0s))
+    models = [sc.model for sc in runs]
+
+    reference = _construct(runs, "reference", [x.reference for x in models], ("reference",))
     if m.reference.prefilter is not None:
-        pf = m.reference.prefilter
-        try:
-            reference = ReferenceModel(reference, omega_n=pf.omega_n, zeta=pf.zeta, eta0=eta0)
-        except ValueError as exc:
-            raise _component_error(scenario, exc, ("reference", "prefilter")) from None
-    controller = _construct(scenario, "controller", m.controller, ("controller",), vehicle=nominal, dt=timing.dt_control)
-    if m.metrics.tracking_error == "reference_model" and not declared("controller", controller, "has_reference_model"):
+        pfs = [x.reference.prefilter for x in models]
+        if any(p is None for p in pfs):
+            raise NotBatchable("reference.prefilter: present in some runs only")
+        values = [{"omega_n": p.omega_n, "zeta": p.zeta, "eta0": list(e)} for p, e in zip(pfs, eta0s)]
+        kw = merge_parameters(ReferenceModel, values, ("reference", "prefilter"))
+        reference = _call(runs, values, ReferenceModel, {"inner": reference}, kw, ("reference", "prefilter"))
+    controller = _construct(runs, "controller", [x.controller for x in models], ("controller",), vehicle=nominal, dt=timing.dt_control)
+    settings = _shared(runs, lambda x: x.metrics, ("metrics",))
+    if settings.tracking_error == "reference_model" and not declared("controller", controller, "has_reference_model"):
         raise scenario.error(
             f"controller {m.controller.type!r} has no reference model (its tracking error can only be against η_d: use 'desired')",
             ("metrics", "tracking_error"),
@@ -419,54 +593,65 @@ def build(scenario) -> Built:
 
     # actuators and their faults
     thruster_faults = []
-    for i, spec in enumerate(m.actuators.faults):
+    for i, specs in enumerate(_each(runs, lambda x: x.actuators.faults, ("actuators", "faults"))):
         path = ("actuators", "faults", i)
-        f = _construct(scenario, "thruster_fault", spec, path)
-        bad = [k for k in f.thrusters if k >= plant.m]
+        f = _construct(runs, "thruster_fault", specs, path)
+        bad = [k for k in f.thrusters if k >= nominal.m]
         if bad:
-            raise scenario.error(f"thruster index {bad[0]} does not exist: {plant.key} has {plant.m} thrusters (0-based indices 0..{plant.m - 1})", path + ("thrusters",))
-        _check_onset(scenario, f, path, timing.duration)
+            raise scenario.error(f"thruster index {bad[0]} does not exist: {nominal.key} has {nominal.m} thrusters (0-based indices 0..{nominal.m - 1})", path + ("thrusters",))
+        _check_onset(runs, f, path, timing.duration)
         thruster_faults.append(f)
-    actuators = Actuators(plant.thrusters, faults=thruster_faults, saturation=m.actuators.saturation)
+    saturation = _shared(runs, lambda x: x.actuators.saturation, ("actuators", "saturation"))
+    actuators = Actuators(plants[0].thrusters, faults=thruster_faults, saturation=saturation)
 
     # environment
     environment = None
-    env = m.environment
-    if env.current is not None or env.disturbances:
-        current = _construct(scenario, "current", env.current, ("environment", "current")) if env.current is not None else None
+    has_current = [x.environment.current is not None for x in models]
+    if any(h != has_current[0] for h in has_current[1:]):
+        raise NotBatchable("environment.current: present in some runs only")
+    dist_specs = _each(runs, lambda x: x.environment.disturbances, ("environment", "disturbances"))
+    if has_current[0] or dist_specs:
+        current = None
+        if has_current[0]:
+            current = _construct(runs, "current", [x.environment.current for x in models], ("environment", "current"))
         dists = []
-        for i, spec in enumerate(env.disturbances):
+        for i, specs in enumerate(dist_specs):
             path = ("environment", "disturbances", i)
-            if spec.type == "table":
-                spec = type(spec).model_validate({"type": spec.type, **_resolve_path(scenario, spec.params)})
-            d = _construct(scenario, "disturbance", spec, path)
-            _check_onset(scenario, d, path, timing.duration)
+            specs = [type(sp).model_validate({"type": sp.type, **_resolve_path(sc, sp.params)}) if sp.type == "table" else sp
+                     for sc, sp in zip(runs, specs)]
+            d = _construct(runs, "disturbance", specs, path)
+            _check_onset(runs, d, path, timing.duration)
             dists.append(d)
         environment = Environment(current, dists)
 
     # sensors, sensor faults, filter
     sensors = None
     sm = m.sensors
-    if sm.suite:
-        suite = [_construct(scenario, "sensor", item, ("sensors", "suite", i)) for i, item in enumerate(sm.suite)]
+    suite_specs = _each(runs, lambda x: x.sensors.suite, ("sensors", "suite"))
+    fault_specs = _each(runs, lambda x: x.sensors.faults, ("sensors", "faults"))
+    if suite_specs:
+        suite = [_construct(runs, "sensor", specs, ("sensors", "suite", i)) for i, specs in enumerate(suite_specs)]
         sfaults = []
-        for i, spec in enumerate(sm.faults):
+        for i, specs in enumerate(fault_specs):
             path = ("sensors", "faults", i)
-            f = _construct(scenario, "sensor_fault", spec, path)
-            _check_onset(scenario, f, path, timing.duration)
+            f = _construct(runs, "sensor_fault", specs, path)
+            _check_onset(runs, f, path, timing.duration)
             sfaults.append(f)
         try:
             sensors = SensorSuite(suite, sfaults)
         except ValueError as exc:
             raise _component_error(scenario, exc, ("sensors",)) from None
-    elif sm.faults:
+    elif fault_specs:
         raise scenario.error("sensor faults need a sensor suite (sensors.suite is empty)", ("sensors", "faults"))
     mfilter = None
+    has_filter = [x.sensors.filter is not None for x in models]
+    if any(h != has_filter[0] for h in has_filter[1:]):
+        raise NotBatchable("sensors.filter: present in some runs only")
     if sm.filter is not None:
         if sensors is None:
             raise scenario.error("a measurement filter needs a sensor suite (sensors.suite is empty)", ("sensors", "filter"))
-        mfilter = _construct(scenario, "filter", sm.filter, ("sensors", "filter"), dt=timing.dt_control)
-    if m.feedback == "measured":
+        mfilter = _construct(runs, "filter", [x.sensors.filter for x in models], ("sensors", "filter"), dt=timing.dt_control)
+    if feedback == "measured":
         if sensors is None:
             raise scenario.error("feedback 'measured' needs a sensor suite (sensors.suite)", ("feedback",))
         need = [CHANNELS[i] for i in nominal.dofs] + [CHANNELS[6 + i] for i in nominal.dofs]
@@ -479,10 +664,10 @@ def build(scenario) -> Built:
             )
     observer = None
     if m.observer is not None:
-        if m.feedback != "observer":
+        if feedback != "observer":
             raise scenario.error("an observer is configured but feedback is not 'observer'", ("observer",))
-        observer = _construct(scenario, "observer", m.observer, ("observer",), vehicle=nominal, dt=timing.dt_control)
-    if m.feedback == "observer":
+        observer = _construct(runs, "observer", [x.observer for x in models], ("observer",), vehicle=nominal, dt=timing.dt_control)
+    if feedback == "observer":
         if observer is None:
             raise scenario.error("feedback 'observer' needs an observer (add an observer section)", ("feedback",))
         if sensors is None:
@@ -494,9 +679,8 @@ def build(scenario) -> Built:
         if missing:
             what = "the whole state" if len(need) > nominal.n else "the pose"
             raise scenario.error(f"the observer needs {what} measured; no sensor measures {', '.join(missing)}", ("feedback",))
-    lim = m.limits
     limits = DivergenceLimits(lim.max_speed, lim.max_rate, lim.max_position, lim.max_pitch)
     return Built(
-        scenario, nominal, plant, controller, reference, actuators, timing, limits, eta0, nu0,
-        environment, sensors, mfilter, m.feedback, observer,
+        scenario, nominal, plants[0] if B == 1 else plants, controller, reference, actuators, timing, limits, eta0, nu0,
+        environment, sensors, mfilter, feedback, observer, runs=list(runs),
     )

@@ -35,6 +35,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, create_model
 
 from ..contracts import CONTEXT_FIELDS, ContractError, check_contract, context_of
+from ..parameters import per_run_declarations
 
 __all__ = [
     "Registry", "REGISTRIES", "register", "ENTRY_POINT_GROUP", "PLUGIN_ERRORS", "PLUGIN_VEHICLES", "ParamInfo",
@@ -99,7 +100,7 @@ class Entry:
     def param_info(self) -> list[ParamInfo]:
         """Every scenario parameter: type, default, unit (from the docstring), per-run, description."""
         docs = _param_docs(self.cls)
-        fixed = set(getattr(self.cls, "batch_fixed", ()))
+        per_run_names = per_run_declarations(self.cls.__init__ if isinstance(self.cls, type) else self.cls)
         out = []
         for pname, field in self.params.model_fields.items():
             ann = field.annotation
@@ -107,8 +108,7 @@ class Entry:
             tname = tname or str(ann).replace("typing.", "")
             text = docs.get(pname, "")
             unit = _UNIT.search(text)
-            # numbers (and arrays of them) may differ per run; structure (strings, flags, ints) may not
-            per_run = pname not in fixed and bool(re.search(r"float|ndarray|list\[float|Sequence\[float", tname))
+            per_run = pname in per_run_names  # declared with the parameter (auvftc.parameters.PerRun)
             default = REQUIRED if field.is_required() else field.default
             first = re.split(r"(?<=\.)\s", text, maxsplit=1)[0] if text else ""
             out.append(ParamInfo(pname, tname, default, unit.group(1) if unit else "", per_run, first))

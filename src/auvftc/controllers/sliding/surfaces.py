@@ -42,6 +42,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ...parameters import number
 from ..base import inverse_dynamics
 from .switching import param_array, SIG_EPS, sig
 
@@ -281,12 +282,14 @@ class FixedTimeSurface(Surface):
                  kappa_switched: bool = False):
         self.beta_3 = _g(beta_3, "surface.beta_3")
         self.beta_4 = _g(beta_4, "surface.beta_4")
-        r_1, r_2, epsilon_1, r_0 = float(r_1), float(r_2), float(epsilon_1), float(r_0)
-        if not 0.0 < r_1 < 1.0:
+        # numbers, or per-run values (B, 1) (auvftc.parameters)
+        r_1, r_2, epsilon_1, r_0 = (number(f"surface.{k}", v) for k, v in
+                                    (("r_1", r_1), ("r_2", r_2), ("epsilon_1", epsilon_1), ("r_0", r_0)))
+        if not np.all((0.0 < np.asarray(r_1)) & (np.asarray(r_1) < 1.0)):
             raise ValueError(f"surface.r_1: must lie in (0, 1), got {r_1!r}")
-        if not 1.0 < r_2 < r_0 <= 2.0:
+        if not np.all((1.0 < np.asarray(r_2)) & (np.asarray(r_2) < r_0) & (np.asarray(r_0) <= 2.0)):
             raise ValueError(f"surface.r_2, surface.r_0: need 1 < r_2 < r_0 ≤ 2, got r_2={r_2!r}, r_0={r_0!r}")
-        if not 0.0 < epsilon_1 < 1.0:
+        if not np.all((0.0 < np.asarray(epsilon_1)) & (np.asarray(epsilon_1) < 1.0)):
             raise ValueError(f"surface.epsilon_1: must lie in (0, 1), got {epsilon_1!r}")
         self.r_1, self.r_2, self.epsilon_1, self.r_0 = r_1, r_2, epsilon_1, r_0
         self.l_1 = (2.0 - r_1) * epsilon_1 ** (r_1 - 1.0)
