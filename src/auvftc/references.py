@@ -48,7 +48,7 @@ from scipy.interpolate import CubicSpline
 
 from auvftc.contracts import Reference  # the contract (re-exported here)
 from auvftc.rotations import wrap_angle
-from auvftc.parameters import PerRun, number
+from auvftc.parameters import PerRun, is_per_run, number
 
 __all__ = [
     "RefSample",
@@ -425,16 +425,28 @@ class Waypoints:
         ("clamped", "natural", "not-a-knot", or ``((order, value), (order,
         value))`` with values of shape ``(..., 6)``). Default "clamped".
 
-    A merged batch (scenario.batch) of waypoint sets that differ in their times holds them
-    as (B, N); each run then follows its own spline and holds its own end points.
+    Per-run waypoints (`auvftc.parameters`: times (B, N), points (B, N, 6)) give one spline
+    per run; each run then follows its own spline and holds its own end points.
     """
 
     def __init__(
         self,
-        times: list[float] | np.ndarray,
-        points: list[list[float]] | np.ndarray,
+        times: Annotated[list[float] | np.ndarray, PerRun()],
+        points: Annotated[list[list[float]] | np.ndarray, PerRun()],
         bc_type: str | tuple = "clamped",
     ) -> None:
+        if is_per_run(times):  # one spline per run, from each run's own times
+            pts = np.asarray(points, dtype=float)
+            pts = pts if is_per_run(points) else np.broadcast_to(pts, (len(times),) + pts.shape)
+            runs = [Waypoints(list(tr), pr, bc_type) for tr, pr in zip(np.asarray(times), pts)]
+            self.times = np.stack([r.times for r in runs])  # (B, N)
+            self.points = np.stack([r.points for r in runs])  # (B, N, 6)
+            self.bc_type = bc_type
+            self._coef = np.stack([r._coef for r in runs])  # (B, N-1, 4, 6)
+            self._first, self._last = np.stack([r._first for r in runs]), np.stack([r._last for r in runs])
+            return
+        if is_per_run(points):  # one set of times: the runs' points as batch dims of one spline, (N, B, 6)
+            points = np.moveaxis(np.asarray(points, dtype=float), 0, 1)
         times_a = _as_float_array("times", times)
         if times_a.ndim != 1:
             raise ValueError(f"times: must be one-dimensional, got shape {times_a.shape}")
@@ -463,8 +475,7 @@ class Waypoints:
         self.times = times_a
         self.points = points_a
         self.bc_type = bc_type
-        # batch-first copies, so that a merged batch (scenario.batch) stacks them along axis 0:
-        # the spline's pieces (..., N-1, 4, 6) (highest degree first) and the held end points (..., 6)
+        # batch-first: the spline's pieces (..., N-1, 4, 6) (highest degree first) and the held end points (..., 6)
         coef = np.ascontiguousarray(np.moveaxis(spline.c, (0, 1), (-2, -3)))
         coef.setflags(write=False)
         self._coef = coef
@@ -485,7 +496,7 @@ class Waypoints:
                 return RefSample(p.copy(), zero, zero.copy())
             i = min(int(np.searchsorted(ts, t, side="right")) - 1, ts.size - 2)
             return RefSample(*self._pieces(self._coef[..., i, :, :], t - ts[i]))
-        # per-run times of a merged batch: times (B, N), pieces (B, N-1, 4, 6)
+        # per-run times: times (B, N), pieces (B, N-1, 4, 6)
         i = _piece(ts, t)
         eta, eta_dot, eta_ddot = self._pieces(_take(self._coef, i, -3), (t - _take(ts, i, -1))[..., None])
         before, after = t < ts[..., :1], t > ts[..., -1:]
@@ -559,8 +570,17 @@ class _CubicEval:
 
     The same numbers for an array of points (one per run) come from `at`, which reads the
     breakpoints ``knots`` (..., m+1) and pieces ``coef`` (..., m, 4); leading dims are those
-    of a merged batch (scenario.batch), where every run has its own spline.
+    of a batch where every run has its own spline (`stacked`).
     """
+
+    @classmethod
+    def stacked(cls, evals: list["_CubicEval"]) -> "_CubicEval":
+        """One evaluator for B splines with the same number of pieces (knots (B, m+1), coef (B, m, 4))."""
+        out = cls.__new__(cls)
+        out.spline, out.x, out.c, out.last = None, None, None, evals[0].last
+        out.knots = np.stack([e.knots for e in evals])
+        out.coef = np.stack([e.coef for e in evals])
+        return out
 
     def __init__(self, spline: CubicSpline) -> None:
         if spline.c.ndim != 2 or spline.c.shape[0] != 4:
@@ -573,7 +593,7 @@ class _CubicEval:
         self.coef = np.ascontiguousarray(spline.c.T, dtype=float)  # (m, 4), highest degree first
 
     def __call__(self, xv: float) -> tuple[float, float, float]:
-        if not isinstance(xv, float) or self.coef.ndim > 2:  # arrays, or a merged batch of splines
+        if not isinstance(xv, float) or self.coef.ndim > 2:  # arrays, or a batch of splines
             return self.at(xv)
         if xv != xv:  # NaN: scipy's own handling
             return tuple(float(self.spline(xv, nu)) for nu in range(3))  # type: ignore[return-value]
@@ -682,19 +702,32 @@ class HydrothermalSurvey:
     laps : float
         Number of laps flown by ``t_final``.
 
-    A merged batch (scenario.batch) of surveys that differ in their parameters holds them
-    as (B,) arrays (points (B, N, 5)); its outputs are then (B, 6), each run's own survey.
+    Per-run parameters (`auvftc.parameters`: numbers (B,), points (B, N, 5)) give one survey
+    per run, built alone and held as (B, ...) arrays; the outputs are then (B, 6), each run's
+    own survey.
     """
 
+    _PER_RUN = ("radius", "encircle_rate", "climb_rate", "t_final", "points", "t_encircle", "vent_xy",
+                "duration", "laps", "_start", "_end", "_t_start")
 
     def __init__(
         self,
-        points: list[list[float]] | np.ndarray | None = None,
-        radius: float = 10.0,
-        encircle_rate: float = np.pi / 20.0,
-        climb_rate: float = 0.1,
-        t_final: float = 200.0,
+        points: Annotated[list[list[float]] | np.ndarray | None, PerRun()] = None,
+        radius: Annotated[float, PerRun(0)] = 10.0,
+        encircle_rate: Annotated[float, PerRun(0)] = np.pi / 20.0,
+        climb_rate: Annotated[float, PerRun(0)] = 0.1,
+        t_final: Annotated[float, PerRun(0)] = 200.0,
     ) -> None:
+        args = {"points": points, "radius": radius, "encircle_rate": encircle_rate, "climb_rate": climb_rate, "t_final": t_final}
+        per_run = [k for k, v in args.items() if is_per_run(v)]
+        if per_run:  # each run's survey alone, then its numbers stacked run by run
+            B = len(args[per_run[0]])
+            runs = [HydrothermalSurvey(**{k: (np.asarray(v)[i] if k in per_run else v) for k, v in args.items()}) for i in range(B)]
+            for name in self._PER_RUN:
+                setattr(self, name, np.stack([np.asarray(getattr(r, name), dtype=float) for r in runs]))
+            self.points.setflags(write=False)
+            self._eval = tuple(_CubicEval.stacked([r._eval[k] for r in runs]) for k in range(4))
+            return
         pts = _as_float_array("points", HYDROTHERMAL_SURVEY_POINTS if points is None else points)
         if pts.ndim != 2 or pts.shape[1] != 5:
             raise ValueError(

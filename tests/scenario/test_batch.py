@@ -413,12 +413,15 @@ def _case_ismc_mimo_eso_003(tmp_path):
 
 def _case_pd_backward_difference_waypoints(tmp_path):
     """PD with the backward-difference velocity (study 003's baseline) on a waypoint spline
-    (its times and points fix the structure: one spline per batch, see test_spline_references_fix_the_structure)."""
+    whose times and points differ per run."""
     d = _bundled("s003_pd", 3.0, dt_control=0.05, substeps=5)
     d["environment"]["disturbances"][0]["start"] = 1.0
     d["reference"] = {"type": "waypoints", "times": [0.0, 1.0, 2.5],
                       "points": [[1.2, 1.6, 0.5, 0, 0, 0], [1.3, 1.5, 0.6, 0, 0, 0.1], [1.5, 1.4, 0.6, 0, 0, 0.2]]}
     per_run = {
+        "reference.times": lambda i: [0.0, 1.0 + 0.1 * i, 2.5],
+        "reference.points": lambda i: [[1.2, 1.6, 0.5, 0, 0, 0], [1.3 + 0.05 * i, 1.5, 0.6, 0, 0, 0.1],
+                                       [1.5, 1.4, 0.6, 0, 0, 0.2 - 0.05 * i]],
         "controller.kp": lambda i: [30.45 + i, 31.75, 33.525, 32.62, 33.87, 33.87],
         "controller.kd": lambda i: [121.8, 127.0 + 2 * i, 134.1, 65.24, 67.74, 67.74],
         "sensors.suite.0.white_sigma": lambda i: 0.002 * (i + 1),
@@ -429,13 +432,15 @@ def _case_pd_backward_difference_waypoints(tmp_path):
 
 def _case_fixed_time_fteso_survey_004(tmp_path):
     """Study 004: fixed-time SMC with the adaptive FTESO, generalized actuator fault, sinusoid
-    disturbance, and a short hydrothermal survey whose encircle starts at 1.2 s (its parameters
-    fix the structure, see test_spline_references_fix_the_structure)."""
+    disturbance, and a short hydrothermal survey whose encircle starts at 1.2 s."""
     d = _bundled("s004_ftftarsmc", 1.5, dt_control=0.002)
     d["reference"] = {"type": "hydrothermal_survey", "t_final": 1.2, "points": [
         [0.0, 126.0, 0.0, 35.0, 0.0], [0.4, 126.25, 0.02, 35.05, 0.05],
         [0.8, 126.75, 0.05, 35.1, 0.1], [1.2, 127.4, 0.1, 35.2, 0.15]]}
     per_run = {
+        "reference.radius": lambda i: 8.0 + i,
+        "reference.encircle_rate": lambda i: 0.12 + 0.01 * i,
+        "reference.climb_rate": lambda i: 0.1 + 0.02 * i,
         "controller.beta_3": lambda i: [12.0 + i, 1.5, 52.5, 75.0, 36.0, 0.75],
         "controller.r_1": lambda i: 0.42 + 0.01 * i,
         "controller.r_2": lambda i: 1.4 + 0.01 * i,
@@ -675,17 +680,6 @@ def test_simulate_takes_a_list_of_scenarios_as_one_batch():
     for i, sc in enumerate(scs):
         np.testing.assert_allclose(res.eta[i], simulate(sc).eta, rtol=1e-12, atol=1e-12)
 
-
-@pytest.mark.parametrize("key, values", [("reference.times", ([0.0, 1.0, 2.5], [0.0, 1.1, 2.5])),
-                                         ("reference.points", ([[0, 0, 0, 0, 0, 0]] * 3, [[0, 0, 0, 0, 0, 0.1]] * 3))])
-def test_spline_references_fix_the_structure(key, values):
-    """Waypoint splines are built once per batch: runs whose waypoints differ are refused,
-    naming the key (a campaign then simulates them one by one)."""
-    d = _bundled("s003_pd", 1.0, dt_control=0.05, substeps=5)
-    d["reference"] = {"type": "waypoints", "times": [0.0, 1.0, 2.5], "points": [[0, 0, 0, 0, 0, 0]] * 3}
-    scs = _runs(d, {key: lambda i: values[i]}, B=2)
-    with pytest.raises(NotBatchable, match=rf"^{key}: differs between runs .*Waypoints needs one"):
-        build_batch(scs)
 
 
 def test_parameters_not_declared_per_run_fix_the_structure():

@@ -35,7 +35,8 @@ def test_declarations_are_read_from_the_annotations():
     ("sensor", "sensor", "white_sigma", True),
     ("thruster_fault", "loss_of_effectiveness", "onset", True),
     ("thruster_fault", "loss_of_effectiveness", "thrusters", False),
-    ("reference", "waypoints", "times", False),  # one spline per batch
+    ("reference", "waypoints", "times", True),  # one spline per run
+    ("reference", "waypoints", "bc_type", False),
     ("observer", "smo", "eps_o", False),  # a design parameter of the observer's LMI
     ("current", "gauss_markov", "w_mean", True),
 ])
