@@ -9,12 +9,14 @@ are wrapped with timers from outside — nothing in the loop changes:
     sensors       sensors.measure
     filter        the measurement filter's __call__
     observer      observer.reset and observer.update
-    controller    controller.reset and controller.step
+    controller    controller.step
     actuators     the actuators' __call__ and active, the thrusters' saturate and force
     integrate     the plant's RK4 substeps (auvftc.simulation.rk4_steps)
     loop / rest   the rest of the loop's wall time: logging, feedback assembly, checks
 
-Times are exclusive (a wrapped call made inside another one counts only for itself). Every
+Times are exclusive (a wrapped call made inside another one counts only for itself) and
+cover the loop's timed span only: the counts restart when controller.reset, the last call
+before that span, returns. Every
 wrapped call costs a little itself; the table shows the loop's time with and without the
 wrappers, and the timer cost per wrapped call, measured on a no-op. Each figure is the
 best of --repeat runs after a 50-step warm-up run (numba kernels compiled or loaded). Run
@@ -45,6 +47,11 @@ class Timers:
         self.total = dict.fromkeys(PHASES, 0.0)
         self.calls = dict.fromkeys(PHASES, 0)
         self._stack: list[float] = []  # time spent in timed children of each open call
+
+    def zero(self) -> None:
+        """Forget what was counted so far (call outside any timed call)."""
+        for p in PHASES:
+            self.total[p], self.calls[p] = 0.0, 0
 
     def wrap(self, phase: str, fn):
         clock, stack, total, calls = time.perf_counter, self._stack, self.total, self.calls
@@ -111,7 +118,14 @@ def instrument(built, timers: Timers, stack: ExitStack) -> None:
     method(built.sensors, "measure", "sensors")
     method(built.observer, "reset", "observer")
     method(built.observer, "update", "observer")
-    method(built.controller, "reset", "controller")
+    ctrl_reset = built.controller.reset
+
+    def reset_then_zero(*args, **kwargs):  # the loop's timed span starts when this returns
+        out = ctrl_reset(*args, **kwargs)
+        timers.zero()
+        return out
+
+    stack.enter_context(_patched(built.controller, "reset", reset_then_zero))
     method(built.controller, "step", "controller")
     # the loop's own calls of the thrusters (a frozen object shared with the plant) go through a stand-in
     act, thr = built.actuators, built.actuators.thrusters
