@@ -82,6 +82,11 @@ def time_ours(sc) -> tuple[float, float]:
     return wall, float(res.wall_time)
 
 
+def _bad_input(msg: str) -> None:
+    print(msg, file=sys.stderr)
+    sys.exit(2)
+
+
 class Theirs:
     """PythonVehicleSimulator's `simulate` for the REMUS 100 depth + heading autopilot, from a local copy."""
 
@@ -89,7 +94,7 @@ class Theirs:
         root = Path(path).expanduser()
         src = root / "src" if (root / "src" / "python_vehicle_simulator").is_dir() else root
         if not (src / "python_vehicle_simulator" / "lib" / "mainLoop.py").is_file():
-            raise SystemExit(
+            _bad_input(
                 f"{PVS_ENV}={path}: no python_vehicle_simulator/lib/mainLoop.py there or under src/ "
                 "(point it to a copy of github.com/cybergalactic/PythonVehicleSimulator)"
             )
@@ -99,7 +104,7 @@ class Theirs:
             from python_vehicle_simulator.lib.mainLoop import simulate
             from python_vehicle_simulator.vehicles.remus100 import remus100
         except ImportError as exc:
-            raise SystemExit(f"{PVS_ENV}={path}: cannot import PythonVehicleSimulator ({exc})") from None
+            _bad_input(f"{PVS_ENV}={path}: cannot import PythonVehicleSimulator ({exc})")
         self._simulate, self._vehicle = simulate, remus100
         self.source = src
 
