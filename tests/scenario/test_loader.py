@@ -57,7 +57,7 @@ MALFORMED = [
     (_replace("vehicle: pool_robot_60kg", "vehicle: submarine_x"), "vehicle.name", 2, "unknown vehicle"),
     (_replace("  type: pd", "  type: lqr"), "controller.type", 12, "unknown controller type"),
     (_replace("  kp: 10.0", "  kp: [1.0, 2.0]"), "controller.kp", 13, "expected a scalar or 6 values"),
-    (_replace("  kd: 10.0", "  kd: -3.0"), "controller.kd", 14, "non-negative"),
+    (_replace("  kd: 10.0", "  kd: -3.0"), "controller.kd", 14, "must be ≥ 0"),
     (_replace("  kd: 10.0", "  kd: 10.0\n  gain_typo: 1.0"), "controller.gain_typo", 15, "unknown key"),
     (_replace("  type: set_point", "  type: spiral"), "reference.type", 9, "unknown reference type"),
     (_replace("  eta: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n", ""), "reference.eta", 8, "missing"),
