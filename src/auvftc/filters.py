@@ -32,7 +32,7 @@ import numpy as np
 import pywt
 from numba.np.unsafe.ndarray import to_fixed_tuple
 
-from auvftc.rotations import wrap_angle
+from auvftc.rotations import _wrap_scalar, wrap_angle
 from auvftc.sensors import ANGLE_CHANNELS, CHANNEL_INDEX, CHANNELS
 
 __all__ = ["WaveletDenoiser", "MovingAverage", "FirstOrderLowPass"]
@@ -282,20 +282,6 @@ def _compiled_plan(
         (tuple(w.dec_lo), tuple(w.dec_hi)), rec_phase, dec, sdec, slide,
         i64(rec_rows, 4), i64(thr_rows), _median_network(n[1]), i64(ints), float(root),
     )  # fmt: skip
-
-
-@nb.njit(cache=True, inline="always")
-def _wrap_scalar(a):
-    # rotations.wrap_angle for one float: ((a + pi) mod 2 pi) - pi, the remainder as numpy's
-    # (fmod, then shifted into [0, 2 pi)), and a result rounded up to pi moved to -pi
-    r = np.fmod(a + np.pi, _TWO_PI)
-    if r != 0.0:
-        if r < 0.0:
-            r += _TWO_PI
-    else:
-        r = 0.0
-    w = r - np.pi
-    return w - _TWO_PI if w >= np.pi else w
 
 
 @nb.njit(cache=True)

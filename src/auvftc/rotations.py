@@ -54,11 +54,28 @@ def wrap_angle(a: np.ndarray) -> np.ndarray:
 
     The package's one angle wrap: every angle error and angle increment (controllers,
     observers, filters, sensors, references, tracking metrics, report) goes through it;
-    the compiled filter kernels use a scalar twin tested bit for bit against it.
+    compiled kernels use its scalar twin `_wrap_scalar`, tested bit for bit against it.
     """
     w = (np.asarray(a, dtype=float) + np.pi) % (2.0 * np.pi) - np.pi
     # (a + π) mod 2π can round up to 2π for a just below −π: keep the interval half open
     return np.where(w >= np.pi, w - 2.0 * np.pi, w)
+
+
+_TWO_PI = 2.0 * np.pi
+
+
+@nb.njit(cache=True, inline="always")
+def _wrap_scalar(a):
+    # `wrap_angle` for one float, for compiled kernels: ((a + pi) mod 2 pi) - pi, the remainder
+    # as numpy's (fmod, then shifted into [0, 2 pi)), and a result rounded up to pi moved to -pi
+    r = np.fmod(a + np.pi, _TWO_PI)
+    if r != 0.0:
+        if r < 0.0:
+            r += _TWO_PI
+    else:
+        r = 0.0
+    w = r - np.pi
+    return w - _TWO_PI if w >= np.pi else w
 
 
 def _angles(eta: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -201,34 +218,40 @@ def inertial_to_body_force_reference(eta: np.ndarray, tau_eta: np.ndarray) -> np
     return out
 
 
+@nb.njit(cache=True, inline="always")
+def _j_apply_row(e, x, out, transpose):
+    # one row: out = J(η) x, or Jᵀ(η) x with transpose (Fossen eqs. 2.18, 2.41); e, x, out (6,)
+    phi, theta, psi = e[3], e[4], e[5]
+    cf, sf = np.cos(phi), np.sin(phi)
+    ct, st = np.cos(theta), np.sin(theta)
+    cp, sp = np.cos(psi), np.sin(psi)
+    r00, r01, r02 = cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st
+    r10, r11, r12 = sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf
+    r20, r21, r22 = -st, ct * sf, ct * cf
+    tt = st / ct
+    t01, t02, t21, t22 = sf * tt, cf * tt, sf / ct, cf / ct
+    x0, x1, x2, x3, x4, x5 = x[0], x[1], x[2], x[3], x[4], x[5]
+    if transpose:
+        out[0] = r00 * x0 + r10 * x1 + r20 * x2
+        out[1] = r01 * x0 + r11 * x1 + r21 * x2
+        out[2] = r02 * x0 + r12 * x1 + r22 * x2
+        out[3] = x3
+        out[4] = t01 * x3 + cf * x4 + t21 * x5
+        out[5] = t02 * x3 - sf * x4 + t22 * x5
+    else:
+        out[0] = r00 * x0 + r01 * x1 + r02 * x2
+        out[1] = r10 * x0 + r11 * x1 + r12 * x2
+        out[2] = r20 * x0 + r21 * x1 + r22 * x2
+        out[3] = x3 + t01 * x4 + t02 * x5
+        out[4] = cf * x4 - sf * x5
+        out[5] = t21 * x4 + t22 * x5
+
+
 @nb.njit(cache=True)
 def _j_apply(eta, x, out, transpose):
-    # rows b: out = J(η) x, or Jᵀ(η) x with transpose (Fossen eqs. 2.18, 2.41)
+    # rows b: out = J(η) x, or Jᵀ(η) x with transpose
     for b in range(eta.shape[0]):
-        phi, theta, psi = eta[b, 3], eta[b, 4], eta[b, 5]
-        cf, sf = np.cos(phi), np.sin(phi)
-        ct, st = np.cos(theta), np.sin(theta)
-        cp, sp = np.cos(psi), np.sin(psi)
-        r00, r01, r02 = cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st
-        r10, r11, r12 = sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf
-        r20, r21, r22 = -st, ct * sf, ct * cf
-        tt = st / ct
-        t01, t02, t21, t22 = sf * tt, cf * tt, sf / ct, cf / ct
-        x0, x1, x2, x3, x4, x5 = x[b, 0], x[b, 1], x[b, 2], x[b, 3], x[b, 4], x[b, 5]
-        if transpose:
-            out[b, 0] = r00 * x0 + r10 * x1 + r20 * x2
-            out[b, 1] = r01 * x0 + r11 * x1 + r21 * x2
-            out[b, 2] = r02 * x0 + r12 * x1 + r22 * x2
-            out[b, 3] = x3
-            out[b, 4] = t01 * x3 + cf * x4 + t21 * x5
-            out[b, 5] = t02 * x3 - sf * x4 + t22 * x5
-        else:
-            out[b, 0] = r00 * x0 + r01 * x1 + r02 * x2
-            out[b, 1] = r10 * x0 + r11 * x1 + r12 * x2
-            out[b, 2] = r20 * x0 + r21 * x1 + r22 * x2
-            out[b, 3] = x3 + t01 * x4 + t02 * x5
-            out[b, 4] = cf * x4 - sf * x5
-            out[b, 5] = t21 * x4 + t22 * x5
+        _j_apply_row(eta[b], x[b], out[b], transpose)
 
 
 def _apply(eta, x, transpose: bool) -> np.ndarray:

@@ -69,18 +69,32 @@ Nominal model: the current-free inertial model M̂_η η̈ + Ĉ_η η̇ + D̂_η
 its paper writes (its drift F); the current and faults are in the lumped disturbance the
 FTESO estimates. Only the true plant uses Fossen's relative-motion model
 (`auvftc.vehicle.model`).
+
+**Compiled step.** `FixedTimeFTSMC.step` runs `_ftsmc_kernel` (numba) over the batch flattened
+to B rows, with the parameters broadcast at ``reset`` to (B, n) or (B,) arrays and preallocated
+state, output and work buffers (ξ and â double-buffered). It performs the operations of the
+NumPy formulation `FixedTimeFTSMC._step_reference` in the same order, with NumPy's own summation
+orders and power fast paths (`auvftc.numpy_twins`), so both give the same numbers
+(tests/controllers/test_fixed_time_kernel.py). The reference runs instead for inputs the kernel
+does not cover (a leading shape other than () or the batch's, arrays with the batch axis
+innermost, parameters that do not broadcast).
 """
 
 from __future__ import annotations
 
 from typing import Literal
 
+import numba as nb
 import numpy as np
 
 from ..actuators import Allocator
+from ..numpy_twins import einsum_row, maximum, minimum, power
+from ..rotations import _j_apply_row, _wrap_scalar
+from ..vehicle.kernel import inertial_row, inertial_scratch
 from ..vehicle.model import VehicleModel
 from .base import body_force_from_inertial, gain, scalar, tracking_errors
 from .sliding import BiPowerFixedTime, FixedTimeSurface, equivalent_control, sig
+from .sliding.switching import sig_scalar
 
 __all__ = [
     "FixedTimeFTSMC",
@@ -192,6 +206,152 @@ def theorem3_conditions(k_2, k_3, k_4, k_5, lambda_1: float, lambda_2: float, k_
         "k_A": (np.asarray(float(k_A)), np.asarray(1.0)),
         "varpi": (np.asarray(float(varpi)), np.asarray(1.0 / (lambda_2 + 1.0))),
     }
+
+
+# ----------------------------------------------------------------------------- compiled step
+
+
+@nb.njit(cache=True, inline="always")
+def _row(x, b):
+    # row b of an input with 1 (shared) or B rows
+    return x[b] if x.shape[0] > 1 else x[0]
+
+
+@nb.njit(cache=True)
+def _ftsmc_kernel(eta, eta_dot, H, r_eta, r_eta_dot, r_eta_ddot, flags, fast, dofs, active, angle, dt,
+                  b3, b4, r1, r2, eps1, r0, l1, l2, k3, k4, lam1r, lam2r, k5, k1, k2, lam1a, lam2a,
+                  kA, eps2, varpi, lam2c, mu1, mu2, veh, MinvT, P, umin, umax, Bs,
+                  xi, a_hat, xi_new, a_hat_new, s, tau_n, dtau, u, ws, iws):
+    """One step of `FixedTimeFTSMC` for rows b < B (the compiled twin of ``_step_reference``).
+
+    Inputs η, η̇ (B or 1, 6), Ĥ (B or 1, n), the reference η_d, η̇_d, η̈_d (B or 1, 6); parameters
+    (B, n) or (B,) (see ``FixedTimeFTSMC._kernel_setup``); state ξ (B, n), â (B,) read, ξ⁺, â⁺
+    written, with the diagnostics s, τ_n, Δτ̂ (B, n) and the command u (B, m). ``flags`` =
+    (κ-switched, ADS, use Ĥ, radial clamp, generalized actuator, strided: the reference's batched
+    DOF-subset arrays have the batch axis innermost, so its einsums add left to right,
+    `numpy_twins.einsum_row`); ``fast`` the size-1 flags of the
+    exponents r₁, r₂, r₀, λ₁, λ₂ (reaching law), λ₁, λ₂ (ADS) and λ₂ (c), `numpy_twins.power`.
+    """
+    kappa, ads, use_H, clamp, generalized, seq = flags[0], flags[1], flags[2], flags[3], flags[4], flags[5]
+    f_r1, f_r2, f_r0, f_l1r, f_l2r, f_l1a, f_l2a, f_l2c = fast[0], fast[1], fast[2], fast[3], fast[4], fast[5], fast[6], fast[7]
+    M, D_L, D_Q, W, Bf, rg, rb = veh
+    e, ed, sd, acc, ex, m6, d6, t6, o6, Me, Ce, De, ge, Ms, CDs = ws
+    Jinv, Jdot, C, X, Y, Dm, R, S, nu6, g6 = iws
+    n = dofs.shape[0]
+    m = u.shape[1]
+    for b in range(xi.shape[0]):
+        et, edt, rt, rdt, rddt = _row(eta, b), _row(eta_dot, b), _row(r_eta, b), _row(r_eta_dot, b), _row(r_eta_ddot, b)
+        # tracking errors, angle errors wrapped (controllers.base.tracking_errors)
+        for i in range(n):
+            d = dofs[i]
+            x = et[d] - rt[d]
+            e[i] = _wrap_scalar(x) if angle[i] else x
+            ed[i] = edt[d] - rdt[d]
+        # surface (57)-(58) and its drift (FixedTimeSurface.terms), reaching law (73)
+        for i in range(n):
+            x = e[i]
+            ae = abs(x)
+            if kappa and not ae > 1.0:
+                pw = x
+                dp = 1.0
+            else:
+                pw = sig_scalar(x, r2[b, i], f_r2)
+                dp = r2[b, i] * power(ae, r2[b, i] - 1.0, f_r2)
+            if ae < eps1[b, i]:
+                F = l1[b, i] * x + l2[b, i] * sig_scalar(x, r0[b, i], f_r0)
+                Fp = l1[b, i] + r0[b, i] * l2[b, i] * power(ae, r0[b, i] - 1.0, f_r0)
+            else:
+                F = sig_scalar(x, r1[b, i], f_r1)
+                Fp = r1[b, i] * power(maximum(ae, eps1[b, i]), r1[b, i] - 1.0, f_r1)
+            si = ed[i] + b3[b, i] * F + b4[b, i] * pw + 2.0 * b4[b, i] * x
+            s[b, i] = si
+            slope = b3[b, i] * Fp + b4[b, i] * dp + 2.0 * b4[b, i]
+            acc[i] = slope * ed[i]  # the drift ṡ₀ (gain 1)
+            sd[i] = -k3[b, i] * sig_scalar(si, lam1r[b, i], f_l1r) - k4[b, i] * sig_scalar(si, lam2r[b, i], f_l2r)
+        # τ₃'s acceleration a₃ (75), + k₅ξ, then η̈* (equivalent_acceleration)
+        ss = 0.0
+        for i in range(n):
+            ss += s[b, i] * s[b, i]
+        rs = np.sqrt(ss)
+        coef = 0.0
+        if rs > eps2[b]:
+            coef = a_hat[b] * ((kA[b] - 1.0) / rs + 1.0 / (rs * rs))
+        Hb = _row(H, b)
+        for i in range(n):
+            v = sd[i] + coef * s[b, i]
+            if ads:
+                v = v + k5[b, i] * xi[b, i]
+            a = rddt[dofs[i]] + (v - acc[i])
+            if use_H:
+                a = a - Hb[i]
+            acc[i] = a
+        # inverse dynamics on the nominal model (controllers.base.inverse_dynamics)
+        for j in range(6):
+            m6[j] = et[j] if active[j] else 0.0
+            d6[j] = edt[j] if active[j] else 0.0
+            t6[j] = 0.0
+        inertial_row(m6, d6, M, D_L, D_Q, W, Bf, rg, rb, Me, Ce, De, ge, Jinv, Jdot, C, X, Y, Dm, R, S, nu6, g6)
+        for i in range(n):
+            for j in range(n):
+                Ms[i, j] = Me[dofs[i], dofs[j]]
+                CDs[i, j] = Ce[dofs[i], dofs[j]] + De[dofs[i], dofs[j]]
+            ex[i] = edt[dofs[i]]
+        for i in range(n):
+            t6[dofs[i]] = einsum_row(Ms[i], acc, n, seq) + einsum_row(CDs[i], ex, n, seq) + ge[dofs[i]]
+        _j_apply_row(m6, t6, o6, True)
+        for i in range(n):
+            tau_n[b, i] = o6[dofs[i]]
+        # allocation, and the saturation excess Δτ̂ = B_s(sat(u) − u)
+        Pb = _row(P, b)
+        for k in range(m):
+            uk = einsum_row(Pb[k], tau_n[b], n, seq)
+            u[b, k] = uk
+            ex[k] = minimum(maximum(uk, umin[k]), umax[k]) - uk
+        any_dtau = False
+        for i in range(n):
+            v = ex[i] if generalized else einsum_row(Bs[i], ex, m, seq)
+            dtau[b, i] = v
+            if v != 0.0:
+                any_dtau = True
+        # ADS (70)-(71), one forward-Euler step (FixedTimeFTSMC._ads_step), and â (76)
+        if ads:
+            sx = 0.0
+            for i in range(n):
+                sx += xi[b, i] * xi[b, i]
+            rx = np.sqrt(sx)
+            gamma = 0.0
+            if rx >= mu1[b] and any_dtau:
+                for j in range(6):
+                    t6[j] = 0.0
+                for i in range(n):
+                    t6[dofs[i]] = s[b, i]
+                _j_apply_row(m6, t6, o6, True)
+                for i in range(n):
+                    sd[i] = o6[dofs[i]]
+                cs = 0.0
+                nd = 0.0
+                for i in range(n):
+                    cs += abs(einsum_row(MinvT[i], sd, n, seq) * dtau[b, i])
+                    nd += dtau[b, i] * dtau[b, i]
+                c = cs + varpi[b] * power(np.sqrt(nd), lam2c[b] + 1.0, f_l2c)
+                if rx < mu1[b]:
+                    hw = 0.0
+                elif rx > mu2[b]:
+                    hw = 1.0
+                else:
+                    L = 0.5 * np.pi * (2.0 * rx - mu1[b] - mu2[b]) / (mu2[b] - mu1[b])
+                    hw = 0.5 + 0.5 * np.sin(L)
+                gamma = dt * c * hw / (rx * rx if rx > 0 else 1.0)
+                if clamp:
+                    gamma = minimum(gamma, 1.0)
+            for i in range(n):
+                x = xi[b, i]
+                drift = -k1[b, i] * sig_scalar(x, lam1a[b, i], f_l1a) - k2[b, i] * sig_scalar(x, lam2a[b, i], f_l2a) + dtau[b, i]
+                xi_new[b, i] = x + dt * drift - gamma * x
+        else:
+            for i in range(n):
+                xi_new[b, i] = xi[b, i]
+        a_hat_new[b] = a_hat[b] + dt * kA[b] * rs
 
 
 # ----------------------------------------------------------------------------- the controller
@@ -341,10 +501,127 @@ class FixedTimeFTSMC:
         self.xi = np.zeros(shape)
         self.a_hat = np.full(shape[:-1], self.a_hat_0)
         self._diag = {}
+        self._kernel_setup(shape[:-1])
 
     def step(self, t, feedback, ref) -> np.ndarray:
         if self.xi is None:
             raise RuntimeError("FixedTimeFTSMC.step called before reset")
+        if getattr(self, "_kernel", None) is not None:
+            u = self._step_kernel(feedback, ref)
+            if u is not None:
+                return u
+        return self._step_reference(t, feedback, ref)
+
+    # ------------------------------------------------------------------ compiled path
+    def _kernel_setup(self, batch: tuple[int, ...]) -> None:
+        """Parameters broadcast to the batch, state and output buffers of `_ftsmc_kernel` (at reset).
+
+        Every parameter is broadcast as the reference uses it: per-DOF gains and the exponents
+        applied elementwise to (..., n) to (B, n), the per-run scalars used on norms to (B,), so a
+        parameter may be a scalar or carry the batch. A parameter that does not broadcast leaves
+        the controller on the reference path.
+        """
+        self._kernel = None
+        self._diag_live = False
+        v, sf, rl = self.vehicle, self.surface, self.reaching
+        n, m = v.n, v.m
+        B = int(np.prod(batch, dtype=int))
+
+        def dof(p):
+            return np.ascontiguousarray(np.broadcast_to(np.asarray(p, dtype=float), batch + (n,))).reshape(B, n)
+
+        def run(p):
+            return np.ascontiguousarray(np.broadcast_to(np.asarray(p, dtype=float), batch)).reshape(B)
+
+        lam1a, lam2a = self._ads_exponents
+        try:
+            elementwise = tuple(dof(p) for p in (
+                sf.beta_3, sf.beta_4, sf.r_1, sf.r_2, sf.epsilon_1, sf.r_0, sf.l_1, sf.l_2,
+                rl.k3, rl.k4, rl.lambda1, rl.lambda2, self.k_5, self.k_1, self.k_2, lam1a, lam2a))
+            per_run = tuple(run(p) for p in (self.k_A, self.epsilon_2, self.varpi, self.lambda_2, self.mu_1, self.mu_2))
+            P = np.asarray(self.allocate.matrix, dtype=float)
+            if P.strides[-1] != P.itemsize or self._Bs.strides[-1] != self._Bs.itemsize:
+                return  # strided matrices: the reference's einsums add in another order (numpy_twins)
+            P = np.ascontiguousarray(P[None] if P.ndim == 2 else np.broadcast_to(P, batch + P.shape[-2:]).reshape((B,) + P.shape[-2:]))
+        except ValueError:
+            return  # parameters that do not broadcast to the state: the reference path reports or handles it
+        fast = tuple(bool(np.size(p) == 1) for p in (sf.r_1, sf.r_2, sf.r_0, rl.lambda1, rl.lambda2, lam1a, lam2a, self.lambda_2))
+        active = np.zeros(6, dtype=bool)
+        active[list(v.dofs)] = True
+        angle = np.zeros(n, dtype=bool)
+        angle[v.angle_index] = True
+        self._kparams = (
+            fast, v.dofs_index.astype(np.int64), active, angle, float(self.dt), *elementwise, *per_run,
+            (v._mass_sym, v.D_L, v.D_Q, v._W_float, v._B_float, v.r_g, v.r_b), self._MinvT, P,
+            np.ascontiguousarray(v.thrusters.u_min, dtype=float), np.ascontiguousarray(v.thrusters.u_max, dtype=float),
+            np.ascontiguousarray(self._Bs, dtype=float),
+        )
+        probe = v.inertial(np.zeros(batch + (6,)), np.zeros(batch + (6,)))  # the layout the reference's einsum sees
+        self._kflags = (self.surface.kappa_switched, self.ads, self.use_observer, self.ads_radial_clamp, self._generalized,
+                        not probe.M.flags.c_contiguous)
+        self._kbatch, self._kB = batch, B
+        # ξ and â are double-buffered: the step reads one buffer and writes the other
+        xi2, ah2 = np.zeros((2, B, n)), np.zeros((2, B))
+        xi2[0], ah2[0] = self.xi.reshape(B, n), self.a_hat.reshape(B)
+        self._kxi, self._kah = xi2, ah2
+        self._kxi_v = [xi2[i].reshape(batch + (n,)) for i in (0, 1)]
+        self._kah_v = [ah2[i].reshape(batch) for i in (0, 1)]
+        self._kcur = 0
+        self.xi, self.a_hat = self._kxi_v[0], self._kah_v[0]
+        self._ks, self._ktau, self._kdtau, self._ku = np.zeros((B, n)), np.zeros((B, n)), np.zeros((B, n)), np.zeros((B, m))
+        w = max(n, m)
+        self._kws = (np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(w), np.zeros(6), np.zeros(6), np.zeros(6),
+                     np.zeros(6), np.zeros((6, 6)), np.zeros((6, 6)), np.zeros((6, 6)), np.zeros(6), np.zeros((n, n)), np.zeros((n, n)))
+        self._kiws = inertial_scratch()
+        self._kH0 = np.zeros((1, n))
+        self._kdiag = {"s": self._ks.reshape(batch + (n,)), "tau_n": self._ktau.reshape(batch + (n,)),
+                       "delta_tau": self._kdtau.reshape(batch + (n,))}
+        self._ku_v = self._ku.reshape(batch + (m,))
+        self._kernel = _ftsmc_kernel
+
+    def _rows(self, x, width: int):
+        """x (..., width) as (1 or B, width) with C-ordered rows, or None (not covered: reference path).
+
+        Covered: a leading shape () or the batch's. Rows must be C-ordered because the reference's
+        einsums add in another order over arrays with the batch axis innermost.
+        """
+        x = np.asarray(x, dtype=float)
+        if x.shape == (width,):
+            return x.reshape(1, width)
+        if x.shape == self._kbatch + (width,):
+            x2 = x.reshape(self._kB, width)
+            if self._kB == 1 or x2.strides[0] >= x2.strides[1]:
+                return x2
+        return None
+
+    def _step_kernel(self, feedback, ref) -> np.ndarray | None:
+        """The compiled step (same results as `_step_reference`); None if the inputs are not covered."""
+        n = self.vehicle.n
+        H = feedback.disturbance if self.use_observer else None
+        rows = [self._rows(x, 6) for x in (feedback.eta, feedback.eta_dot, ref.eta, ref.eta_dot, ref.eta_ddot)]
+        Hr = self._kH0 if H is None else self._rows(H, n)
+        if Hr is None or any(r is None for r in rows):
+            return None
+        cur = self._kcur
+        xi, ah = self._kxi_v[cur], self._kah_v[cur]
+        if self.xi is not xi or self.a_hat is not ah:  # the state was set from outside (or by the reference path)
+            try:
+                np.copyto(xi, self.xi)
+                np.copyto(ah, self.a_hat)
+            except (ValueError, TypeError):
+                return None
+        nxt = 1 - cur
+        flags = self._kflags[:2] + (H is not None,) + self._kflags[3:]
+        self._kernel(*rows[:2], Hr, *rows[2:], flags, *self._kparams, self._kxi[cur], self._kah[cur], self._kxi[nxt],
+                     self._kah[nxt], self._ks, self._ktau, self._kdtau, self._ku, self._kws, self._kiws)
+        self._diag = dict(self._kdiag, xi=xi, a_hat=ah)  # buffers: `diagnostics` hands out copies
+        self._diag_live = True
+        self.xi, self.a_hat, self._kcur = self._kxi_v[nxt], self._kah_v[nxt], nxt
+        return self._ku_v.copy()
+
+    def _step_reference(self, t, feedback, ref) -> np.ndarray:
+        """The NumPy formulation of one step (the reference of the compiled `_ftsmc_kernel`)."""
+        self._diag_live = False
         v = self.vehicle
         e, e_dot = tracking_errors(v, feedback, ref)
         terms = self.surface.terms(e, e_dot)
@@ -386,4 +663,6 @@ class FixedTimeFTSMC:
     @property
     def diagnostics(self) -> dict[str, np.ndarray]:
         """s, ξ and â used at the last step, τ_n (body force, active DOFs) and the excess Δτ̂."""
+        if getattr(self, "_diag_live", False):  # the compiled step's buffers, rewritten at the next step
+            return {k: v.copy() for k, v in self._diag.items()}
         return self._diag

@@ -9,16 +9,28 @@ TAG Hydrothermal Field ...", J. Mar. Sci. Eng. 10(6):721, 2022 — method note
 Nominal model: the current-free inertial model (its paper's drift F,
 `nominal_acceleration`); the current is part of the lumped disturbance it estimates. Only
 the true plant uses Fossen's relative-motion model (`auvftc.vehicle.model`).
+
+**Compiled update.** `AdaptiveFiniteTimeESO.update` runs `_fteso_kernel` (numba) over the batch
+flattened to B rows, with the parameters broadcast at ``reset`` to (B, n) or (B,) arrays and the
+state updated in place. It performs the operations of the NumPy formulation
+`AdaptiveFiniteTimeESO._update_reference` in the same order, with NumPy's own summation orders
+and power fast paths (`auvftc.numpy_twins`), so both give the same numbers
+(tests/observers/test_fteso_kernel.py). The reference runs instead for inputs the kernel does
+not cover (a leading shape other than () or the batch's, arrays with the batch axis innermost,
+parameters that do not broadcast).
 """
 
 from __future__ import annotations
 
 from typing import Literal
 
+import numba as nb
 import numpy as np
 
-from ..rotations import body_to_inertial, wrap_angle
-from ..controllers.sliding.switching import sig
+from ..controllers.sliding.switching import sig, sig_layer_scalar
+from ..numpy_twins import einsum_dot, einsum_row, minimum
+from ..rotations import _j_apply_row, _wrap_scalar, body_to_inertial, wrap_angle
+from ..vehicle.kernel import inertial_row, inertial_scratch
 from ..vehicle.model import VehicleModel
 from .base import Estimate, nominal_acceleration
 
@@ -80,6 +92,113 @@ def _positive(name: str, value, *, strict: bool = True) -> np.ndarray:
         raise ValueError(f"{name}: must be finite and {'> 0' if strict else '>= 0'}, got {a.tolist()}")
     a.setflags(write=False)
     return a
+
+
+# ----------------------------------------------------------------------------- compiled update
+
+
+@nb.njit(cache=True, inline="always")
+def _row(x, b):
+    # row b of an input with 1 (shared) or B rows
+    return x[b] if x.shape[0] > 1 else x[0]
+
+
+@nb.njit(cache=True)
+def _fteso_kernel(y, u, h, flags, fast, dofs, active, angle, A, C1, C2, C3, C4, b1, b2, k, eps0, R_max, delta,
+                  veh, M_inv, Bthr, x1, y_sel, x2, z1, z2, R, e1, adapting, eta_meas, eta_dot, ws, iws):
+    """One `AdaptiveFiniteTimeESO.update` for rows b < B (the compiled twin of ``_update_reference``).
+
+    y (B or 1, 12 or 6) the measurement, u (B or 1, m) the held command, h > 0 or 0 the elapsed
+    time; parameters A, δ (B, n) and the per-run C₁…C₄, β₁, β₂, k, ε₀, R_max (B,); the state
+    x1, y_sel, x2, ẑ1, ẑ2, e1 (B, n), R and the adaptation flag (B,) updated in place, the
+    measured pose (B, 6) and the velocity estimate η̇̂ (B, 6) written. ``flags`` = (velocity
+    measured, difference velocity, proof scaling, R capped, strided, B strided): strided = the
+    reference's batched DOF-subset arrays have the batch axis innermost, B strided = the thruster
+    matrix is not C-ordered; np.einsum then adds left to right (`numpy_twins.einsum_row`).
+    ``fast``: the size-1 flags of β₁, β₂ (`numpy_twins.power`).
+    """
+    measured, difference, proof, capped, seq, seq_B = flags[0], flags[1], flags[2], flags[3], flags[4], flags[5]
+    fast1, fast2 = fast[0], fast[1]
+    M, D_L, D_Q, W, Bf, rg, rb = veh
+    es, x1n, x2n, acc, e6, d6, nu6, o6, f6, body, Me, Ce, De, ge, CDs = ws
+    Jinv, Jdot, C, X, Y, Dm, Rm, S, nuw, gw = iws
+    n = dofs.shape[0]
+    m = u.shape[1]
+    for b in range(x1.shape[0]):
+        yb = _row(y, b)
+        # the measured pose (inactive channels zeroed), x2 = J(η)ν, the unwrapped x1 (_split, _unwrap)
+        for j in range(6):
+            e6[j] = yb[j] if active[j] else 0.0
+        for i in range(n):
+            es[i] = e6[dofs[i]]
+            x1n[i] = x1[b, i] + _wrap_scalar(es[i] - y_sel[b, i]) if angle[i] else es[i]
+        if measured:
+            for j in range(6):
+                nu6[j] = yb[6 + j] if active[j] else 0.0
+            _j_apply_row(e6, nu6, o6, False)
+            for i in range(n):
+                x2n[i] = o6[dofs[i]]
+        elif h <= 0.0:
+            for i in range(n):
+                x2n[i] = x2[b, i]
+        if h > 0.0:
+            # F + Ĝ sat(u) at the previous sample (observers.base.nominal_acceleration)
+            for j in range(6):
+                f6[j] = 0.0
+                d6[j] = 0.0
+            for i in range(n):
+                f6[dofs[i]] = x1[b, i]
+                d6[dofs[i]] = x2[b, i]
+            inertial_row(f6, d6, M, D_L, D_Q, W, Bf, rg, rb, Me, Ce, De, ge, Jinv, Jdot, C, X, Y, Dm, Rm, S, nuw, gw)
+            for i in range(n):
+                for j in range(n):
+                    CDs[i, j] = Ce[dofs[i], dofs[j]] + De[dofs[i], dofs[j]]
+            for j in range(6):
+                nu6[j] = 0.0
+            for i in range(n):
+                nu6[dofs[i]] = einsum_row(CDs[i], x2[b], n, seq) + ge[dofs[i]]
+            _j_apply_row(f6, nu6, o6, True)
+            ub = _row(u, b)
+            for j in range(6):
+                body[j] = einsum_row(Bthr[j], ub, m, seq_B) - o6[j]
+            for j in range(6):
+                nu6[j] = einsum_dot(M_inv[j], body, 6)
+            _j_apply_row(f6, nu6, o6, False)
+            for i in range(n):
+                acc[i] = o6[dofs[i]]
+            # ρ(R) (27), the injections φ1, φ2 (26) and one Euler step of (25)
+            r = R[b]
+            if proof:
+                r2 = r * r
+                rho1, rho2, rho3, rho4, rho5 = C1[b] * r, C2[b] * r, C3[b] * r2, C3[b] * r2, C4[b] * r2
+            else:
+                rho1, rho2, rho3, rho4, rho5 = C1[b] * r, C2[b] * r, C3[b] * r, C4[b] * r**1.5, C4[b] * (r * r)
+            ss = 0.0
+            for i in range(n):
+                ei = e1[b, i]
+                ss += ei * ei
+                s1 = sig_layer_scalar(ei, b1[b], delta[b, i], fast1)
+                phi1 = rho1 * s1 + rho2 * ei
+                phi2 = rho3 * sig_layer_scalar(ei, b2[b], delta[b, i], fast2) + 0.5 * rho4 * s1 + rho5 * ei
+                z1[b, i] = z1[b, i] + h * (acc[i] + A[b, i] * x2[b, i] - phi1 + z2[b, i])
+                z2[b, i] = z2[b, i] - h * phi2
+            ad = 1.0 if np.sqrt(ss) >= eps0[b] else 0.0
+            r = r + h * k[b] * ad
+            R[b] = minimum(r, R_max[b]) if capped else r
+            adapting[b] = ad
+            if difference:
+                for i in range(n):
+                    x2n[i] = (x1n[i] - x1[b, i]) / h
+        # the new sample: e1 = ẑ1 − z1, the state, and the outputs
+        for j in range(6):
+            eta_meas[b, j] = e6[j]
+            eta_dot[b, j] = 0.0
+        for i in range(n):
+            e1[b, i] = z1[b, i] - (x2n[i] + A[b, i] * x1n[i])
+            x1[b, i] = x1n[i]
+            y_sel[b, i] = es[i]
+            x2[b, i] = x2n[i]
+            eta_dot[b, dofs[i]] = z1[b, i] - A[b, i] * x1n[i]
 
 
 class AdaptiveFiniteTimeESO:
@@ -312,8 +431,111 @@ class AdaptiveFiniteTimeESO:
         }
         self._eta_meas = np.broadcast_to(eta, batch + (6,)).copy()
         self._t_last = float(t0)
+        self._kernel_setup(batch)
 
     def update(self, t: float, y: np.ndarray, u: np.ndarray) -> Estimate:
+        if self._state is None:
+            raise RuntimeError("AdaptiveFiniteTimeESO.update called before reset")
+        h = float(t) - self._t_last
+        if h < 0:
+            raise ValueError(f"t: time went backwards (t = {t}, last update at {self._t_last})")
+        if getattr(self, "_kernel", None) is not None:
+            est = self._update_kernel(t, h, y, u)
+            if est is not None:
+                return est
+        est = self._update_reference(t, y, u)
+        self._kviews = None  # the reference path replaced the state arrays: rebind them before the next compiled update
+        return est
+
+    # ------------------------------------------------------------------ compiled path
+    def _kernel_setup(self, batch: tuple[int, ...]) -> None:
+        """Parameters broadcast to the batch, and workspaces, of `_fteso_kernel` (at reset).
+
+        A and the boundary layer δ (used on (..., n)) become (B, n), the per-run scalars C1…C4,
+        β1, β2, k, ε0, R_max (B,), whether each was a scalar or carried the batch. A parameter
+        that does not broadcast leaves the observer on the reference path.
+        """
+        self._kernel = None
+        self._kviews = None
+        v = self.vehicle
+        n = v.n
+        B = int(np.prod(batch, dtype=int))
+
+        def dof(p):
+            return np.ascontiguousarray(np.broadcast_to(np.asarray(p, dtype=float), batch + (n,))).reshape(B, n)
+
+        def run(p):
+            return np.ascontiguousarray(np.broadcast_to(np.asarray(p, dtype=float), batch)).reshape(B)
+
+        try:
+            params = (dof(self.A), *(run(c) for c in (self.C1, self.C2, self.C3, self.C4, self.beta1, self.beta2,
+                                                         self.k, self.eps0)),
+                      run(0.0 if self.R_max is None else self.R_max), dof(self.sig_delta))
+        except ValueError:
+            return
+        active = np.zeros(6, dtype=bool)
+        active[list(v.dofs)] = True
+        angle = np.zeros(n, dtype=bool)
+        angle[self._angles] = True
+        probe = v.inertial(np.zeros(batch + (6,)), np.zeros(batch + (6,)))  # the layout the reference's einsum sees
+        Bthr = np.asarray(v.thrusters.B, dtype=float)
+        self._kflags = (self.velocity == "measured", self.velocity == "difference", self.gain_scaling == "proof",
+                        self.R_max is not None, not probe.M.flags.c_contiguous, Bthr.strides[-1] != Bthr.itemsize)
+        self._kparams = ((self._b1.size == 1, self._b2.size == 1), self._dofs.astype(np.int64), active, angle, *params,
+                         (v._mass_sym, v.D_L, v.D_Q, v._W_float, v._B_float, v.r_g, v.r_b), v.M_inv,
+                         np.ascontiguousarray(Bthr))
+        self._kbatch, self._kB = batch, B
+        self._keta_dot = np.zeros((B, 6))
+        self._keta_dot_v = self._keta_dot.reshape(batch + (6,))
+        self._kws = (np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(6), np.zeros(6), np.zeros(6), np.zeros(6),
+                     np.zeros(6), np.zeros(6), np.zeros((6, 6)), np.zeros((6, 6)), np.zeros((6, 6)), np.zeros(6), np.zeros((n, n)))
+        self._kiws = inertial_scratch()
+        self._kernel = _fteso_kernel
+
+    def _bind(self) -> None:
+        """(B, ...) views of the state arrays, which the kernel updates in place."""
+        st, B = self._state, self._kB
+        for key in ("x1", "y_sel", "x2", "z1_hat", "z2_hat", "R", "e1", "adapting"):
+            a = st[key]
+            if not (a.flags.c_contiguous and a.flags.writeable and a.dtype == np.float64):
+                st[key] = a = np.array(a, dtype=float)
+        em = self._eta_meas
+        if not (em.flags.c_contiguous and em.flags.writeable and em.dtype == np.float64
+                and em.shape == self._kbatch + (6,)):
+            self._eta_meas = em = np.array(np.broadcast_to(em, self._kbatch + (6,)), dtype=float)
+        n = self.vehicle.n
+        self._kviews = tuple(st[k].reshape(B, n) for k in ("x1", "y_sel", "x2", "z1_hat", "z2_hat")) + (
+            st["R"].reshape(B), st["e1"].reshape(B, n), st["adapting"].reshape(B), em.reshape(B, 6), self._keta_dot)
+
+    def _rows(self, x: np.ndarray, width: int):
+        """x (..., width) as (1 or B, width) with C-ordered rows, or None (not covered: reference path)."""
+        if x.shape == (width,):
+            return x.reshape(1, width)
+        if x.shape == self._kbatch + (width,):
+            x2 = x.reshape(self._kB, width)
+            if self._kB == 1 or x2.strides[0] >= x2.strides[1]:
+                return x2
+        return None
+
+    def _update_kernel(self, t: float, h: float, y, u) -> Estimate | None:
+        """The compiled update (same results as `_update_reference`); None if the inputs are not covered."""
+        y = np.asarray(y, dtype=float)
+        u = np.asarray(u, dtype=float)
+        width = y.shape[-1] if y.ndim else 0
+        if width not in (6, 12) or (self.velocity == "measured" and width != 12):
+            return None  # the reference path says what is wrong
+        y2, u2 = self._rows(y, width), self._rows(u, self.vehicle.m)
+        if y2 is None or u2 is None:
+            return None
+        if self._kviews is None:
+            self._bind()
+        self._kernel(y2, u2, h, self._kflags, *self._kparams, *self._kviews, self._kws, self._kiws)
+        self._t_last = float(t)
+        st = self._state
+        return Estimate(self._eta_meas.copy(), self._keta_dot_v.copy(), st["z2_hat"].copy(), st["e1"].copy())
+
+    def _update_reference(self, t: float, y: np.ndarray, u: np.ndarray) -> Estimate:
+        """The NumPy formulation of one update (the reference of the compiled `_fteso_kernel`)."""
         if self._state is None:
             raise RuntimeError("AdaptiveFiniteTimeESO.update called before reset")
         st = self._state

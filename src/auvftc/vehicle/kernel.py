@@ -27,7 +27,7 @@ from typing import NamedTuple
 import numba as nb
 import numpy as np
 
-__all__ = ["PlantParams", "plant_params", "rk4_steps"]
+__all__ = ["PlantParams", "plant_params", "rk4_steps", "inertial_matrices", "inertial_row", "inertial_scratch"]
 
 
 class PlantParams(NamedTuple):
@@ -290,6 +290,102 @@ def _sandwich(A, Jinv, Y, out):
 
 
 @nb.njit(cache=True)
+def inertial_row(e, d, M, D_L, D_Q, W, Bf, rg, rb, M_eta, C_eta, D_eta, g_eta, Jinv, Jdot, C, X, Y, Dm, R, S, nu, g):
+    """One row of `inertial_matrices`: η = e, η̇ = d (6,) into M_eta, C_eta, D_eta (6, 6), g_eta (6,).
+
+    Jinv and Jdot (6×6, zero off their diagonal 3×3 blocks on entry: only the blocks are written), C, X, Y, Dm
+    (6×6), R, S (3×3), nu, g (6,) are workspaces, as `inertial_scratch` allocates them.
+    """
+    phi, theta, psi = e[3], e[4], e[5]
+    cf, sf = np.cos(phi), np.sin(phi)
+    ct, st = np.cos(theta), np.sin(theta)
+    cp, sp = np.cos(psi), np.sin(psi)
+    tt = st / ct
+    # R and T⁻¹ (Fossen eqs. 2.18, 2.42); J⁻¹ = blockdiag(Rᵀ, T⁻¹)
+    R[0, 0], R[0, 1], R[0, 2] = cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st
+    R[1, 0], R[1, 1], R[1, 2] = sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf
+    R[2, 0], R[2, 1], R[2, 2] = -st, ct * sf, ct * cf
+    for i in range(3):
+        for j in range(3):
+            Jinv[i, j] = R[j, i]
+    Jinv[3, 3], Jinv[3, 4], Jinv[3, 5] = 1.0, 0.0, -st
+    Jinv[4, 3], Jinv[4, 4], Jinv[4, 5] = 0.0, cf, ct * sf
+    Jinv[5, 3], Jinv[5, 4], Jinv[5, 5] = 0.0, -sf, ct * cf
+    for i in range(6):
+        acc = 0.0
+        for j in range(6):
+            acc += Jinv[i, j] * d[j]
+        nu[i] = acc
+    p, q, r = nu[3], nu[4], nu[5]
+    # J̇ = blockdiag(R S(ω), Ṫ) with Θ̇ = η̇[3:]
+    S[0, 0], S[0, 1], S[0, 2] = 0.0, -r, q
+    S[1, 0], S[1, 1], S[1, 2] = r, 0.0, -p
+    S[2, 0], S[2, 1], S[2, 2] = -q, p, 0.0
+    for i in range(3):
+        for j in range(3):
+            acc = 0.0
+            for k in range(3):
+                acc += R[i, k] * S[k, j]
+            Jdot[i, j] = acc
+    dphi, dtheta = d[3], d[4]
+    sec2 = 1.0 / ct**2
+    Jdot[3, 3], Jdot[3, 4], Jdot[3, 5] = 0.0, cf * tt * dphi + sf * sec2 * dtheta, -sf * tt * dphi + cf * sec2 * dtheta
+    Jdot[4, 3], Jdot[4, 4], Jdot[4, 5] = 0.0, -sf * dphi, -cf * dphi
+    Jdot[5, 3] = 0.0
+    Jdot[5, 4] = cf / ct * dphi + sf * st / ct**2 * dtheta
+    Jdot[5, 5] = -sf / ct * dphi + cf * st / ct**2 * dtheta
+    # C(ν) from the total mass matrix (Fossen eq. 3.46)
+    a0, a1, a2, c0, c1, c2 = _momenta(M, nu)
+    for i in range(6):
+        for j in range(6):
+            C[i, j] = 0.0
+    C[0, 4], C[0, 5], C[1, 3], C[1, 5], C[2, 3], C[2, 4] = a2, -a1, -a2, a0, a1, -a0
+    for i in range(3):
+        for j in range(3):
+            C[3 + i, j] = C[i, 3 + j]
+    C[3, 4], C[3, 5], C[4, 3], C[4, 5], C[5, 3], C[5, 4] = c2, -c1, -c2, c0, c1, -c0
+    # X = C − M J⁻¹ J̇ (J⁻¹ and J̇ are block diagonal, so is their product)
+    for i in range(6):
+        for j in range(6):
+            acc = 0.0
+            if (i < 3) == (j < 3):
+                k0 = 0 if i < 3 else 3
+                for k in range(k0, k0 + 3):
+                    acc += Jinv[i, k] * Jdot[k, j]
+            Y[i, j] = acc
+    for i in range(6):
+        for j in range(6):
+            k0 = 0 if j < 3 else 3
+            acc = C[i, j]
+            for k in range(k0, k0 + 3):
+                acc -= M[i, k] * Y[k, j]
+            X[i, j] = acc
+    # sandwiches J⁻ᵀ A J⁻¹; J⁻¹ is block diagonal, so every product sums over one 3-block
+    for i in range(6):
+        for j in range(6):
+            Dm[i, j] = D_L[i, j]
+        Dm[i, i] += D_Q[i] * abs(nu[i])
+    _sandwich(M, Jinv, Y, M_eta)
+    _sandwich(X, Jinv, Y, C_eta)
+    _sandwich(Dm, Jinv, Y, D_eta)
+    # restoring (Fossen eq. 4.6), then g_η = J⁻ᵀ g
+    for i in range(6):
+        g[i] = 0.0
+    _add_restoring(W, Bf, rg, rb, cf, sf, ct, st, g)
+    for i in range(6):
+        acc = 0.0
+        for k in range(6):
+            acc += Jinv[k, i] * g[k]
+        g_eta[i] = acc
+
+
+def inertial_scratch():
+    """Workspaces of `inertial_row`: (Jinv, Jdot, C, X, Y, Dm, R, S, nu, g)."""
+    return (np.zeros((6, 6)), np.zeros((6, 6)), np.zeros((6, 6)), np.empty((6, 6)), np.empty((6, 6)),
+            np.empty((6, 6)), np.empty((3, 3)), np.empty((3, 3)), np.empty(6), np.empty(6))
+
+
+@nb.njit(cache=True)
 def inertial_matrices(eta, eta_dot, M, D_L, D_Q, W, Bf, rg, rb, M_eta, C_eta, D_eta, g_eta):
     """Batched inertial-frame model (compiled twin of `VehicleModel.inertial`).
 
@@ -309,84 +405,5 @@ def inertial_matrices(eta, eta_dot, M, D_L, D_Q, W, Bf, rg, rb, M_eta, C_eta, D_
     nu = np.empty(6)
     g = np.empty(6)
     for b in range(eta.shape[0]):
-        phi, theta, psi = eta[b, 3], eta[b, 4], eta[b, 5]
-        cf, sf = np.cos(phi), np.sin(phi)
-        ct, st = np.cos(theta), np.sin(theta)
-        cp, sp = np.cos(psi), np.sin(psi)
-        tt = st / ct
-        # R and T⁻¹ (Fossen eqs. 2.18, 2.42); J⁻¹ = blockdiag(Rᵀ, T⁻¹)
-        R[0, 0], R[0, 1], R[0, 2] = cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st
-        R[1, 0], R[1, 1], R[1, 2] = sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf
-        R[2, 0], R[2, 1], R[2, 2] = -st, ct * sf, ct * cf
-        for i in range(3):
-            for j in range(3):
-                Jinv[i, j] = R[j, i]
-        Jinv[3, 3], Jinv[3, 4], Jinv[3, 5] = 1.0, 0.0, -st
-        Jinv[4, 3], Jinv[4, 4], Jinv[4, 5] = 0.0, cf, ct * sf
-        Jinv[5, 3], Jinv[5, 4], Jinv[5, 5] = 0.0, -sf, ct * cf
-        for i in range(6):
-            acc = 0.0
-            for j in range(6):
-                acc += Jinv[i, j] * eta_dot[b, j]
-            nu[i] = acc
-        p, q, r = nu[3], nu[4], nu[5]
-        # J̇ = blockdiag(R S(ω), Ṫ) with Θ̇ = η̇[3:]
-        S[0, 0], S[0, 1], S[0, 2] = 0.0, -r, q
-        S[1, 0], S[1, 1], S[1, 2] = r, 0.0, -p
-        S[2, 0], S[2, 1], S[2, 2] = -q, p, 0.0
-        for i in range(3):
-            for j in range(3):
-                acc = 0.0
-                for k in range(3):
-                    acc += R[i, k] * S[k, j]
-                Jdot[i, j] = acc
-        dphi, dtheta = eta_dot[b, 3], eta_dot[b, 4]
-        sec2 = 1.0 / ct**2
-        Jdot[3, 3], Jdot[3, 4], Jdot[3, 5] = 0.0, cf * tt * dphi + sf * sec2 * dtheta, -sf * tt * dphi + cf * sec2 * dtheta
-        Jdot[4, 3], Jdot[4, 4], Jdot[4, 5] = 0.0, -sf * dphi, -cf * dphi
-        Jdot[5, 3] = 0.0
-        Jdot[5, 4] = cf / ct * dphi + sf * st / ct**2 * dtheta
-        Jdot[5, 5] = -sf / ct * dphi + cf * st / ct**2 * dtheta
-        # C(ν) from the total mass matrix (Fossen eq. 3.46)
-        a0, a1, a2, c0, c1, c2 = _momenta(M, nu)
-        for i in range(6):
-            for j in range(6):
-                C[i, j] = 0.0
-        C[0, 4], C[0, 5], C[1, 3], C[1, 5], C[2, 3], C[2, 4] = a2, -a1, -a2, a0, a1, -a0
-        for i in range(3):
-            for j in range(3):
-                C[3 + i, j] = C[i, 3 + j]
-        C[3, 4], C[3, 5], C[4, 3], C[4, 5], C[5, 3], C[5, 4] = c2, -c1, -c2, c0, c1, -c0
-        # X = C − M J⁻¹ J̇ (J⁻¹ and J̇ are block diagonal, so is their product)
-        for i in range(6):
-            for j in range(6):
-                acc = 0.0
-                if (i < 3) == (j < 3):
-                    k0 = 0 if i < 3 else 3
-                    for k in range(k0, k0 + 3):
-                        acc += Jinv[i, k] * Jdot[k, j]
-                Y[i, j] = acc
-        for i in range(6):
-            for j in range(6):
-                k0 = 0 if j < 3 else 3
-                acc = C[i, j]
-                for k in range(k0, k0 + 3):
-                    acc -= M[i, k] * Y[k, j]
-                X[i, j] = acc
-        # sandwiches J⁻ᵀ A J⁻¹; J⁻¹ is block diagonal, so every product sums over one 3-block
-        for i in range(6):
-            for j in range(6):
-                Dm[i, j] = D_L[i, j]
-            Dm[i, i] += D_Q[i] * abs(nu[i])
-        _sandwich(M, Jinv, Y, M_eta[b])
-        _sandwich(X, Jinv, Y, C_eta[b])
-        _sandwich(Dm, Jinv, Y, D_eta[b])
-        # restoring (Fossen eq. 4.6), then g_η = J⁻ᵀ g
-        for i in range(6):
-            g[i] = 0.0
-        _add_restoring(W, Bf, rg, rb, cf, sf, ct, st, g)
-        for i in range(6):
-            acc = 0.0
-            for k in range(6):
-                acc += Jinv[k, i] * g[k]
-            g_eta[b, i] = acc
+        inertial_row(eta[b], eta_dot[b], M, D_L, D_Q, W, Bf, rg, rb, M_eta[b], C_eta[b], D_eta[b], g_eta[b],
+                     Jinv, Jdot, C, X, Y, Dm, R, S, nu, g)

@@ -35,7 +35,10 @@ from __future__ import annotations
 
 from typing import Literal, Protocol, runtime_checkable
 
+import numba as nb
 import numpy as np
+
+from ...numpy_twins import maximum, power, sign as _sign
 
 __all__ = [
     "Switching",
@@ -111,6 +114,23 @@ def sig(x: np.ndarray, a, delta=None) -> np.ndarray:
     if not np.any(d > 0):
         return plain
     return np.where(d > 0, x * np.maximum(np.abs(x), np.where(d > 0, d, 1.0)) ** (np.asarray(a, dtype=float) - 1.0), plain)
+
+
+@nb.njit(cache=True, inline="always")
+def sig_scalar(x, a, fast):
+    """`sig` for one float in a compiled kernel, bit for bit: |x|^a sign(x).
+
+    ``fast``: the reference's exponent had size 1 (NumPy's power fast paths, `numpy_twins.power`).
+    """
+    return power(abs(x), a, fast) * _sign(x)
+
+
+@nb.njit(cache=True, inline="always")
+def sig_layer_scalar(x, a, delta, fast):
+    """`sig` with the boundary layer δ = ``delta`` for one float: x·max(|x|, δ)^(a−1) if δ > 0, else sig^a(x)."""
+    if delta > 0.0:
+        return x * power(maximum(abs(x), delta), a - 1.0, fast)
+    return power(abs(x), a, fast) * _sign(x)
 
 
 def sig_derivative(x: np.ndarray, a, eps: float = SIG_EPS) -> np.ndarray:
