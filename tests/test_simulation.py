@@ -15,7 +15,7 @@ import pytest
 from auvftc.actuators import ThrusterConfig
 from auvftc.references import SetPoint
 from auvftc.actuators import Actuators
-from auvftc.simulation import DivergenceLimits, Timing, run_loop
+from auvftc.simulation import Divergence, DivergenceLimits, Timing, run_loop
 from auvftc.vehicle import VehicleModel, load_vehicle
 
 M_YAW, D_YAW = 2.0, 2.0  # time constant m/d = 1 s
@@ -139,6 +139,7 @@ def test_destabilising_controller_diverges_and_others_do_not():
     )
     assert res.status.tolist() == ["diverged", "ok"]
     assert "speed" in res.reason[0] and f"{limits.max_speed:g} m/s" in res.reason[0]
+    assert res.reason[0].endswith(Divergence.SPEED.message(limits))
     assert res.reason[1] == ""
     td = res.t_diverged[0]
     assert np.isnan(res.t_diverged[1])
@@ -166,6 +167,7 @@ def test_single_run_rate_divergence_stops_the_loop():
     assert res.status.shape == () and res.valid.shape == res.t.shape
     reason = str(res.reason.item())  # 0-d array for a single run
     assert "angular rate" in reason and "5 rad/s" in reason
+    assert reason.endswith(Divergence.RATE.message(limits))
     td = float(res.t_diverged)
     assert 0 < td < 20.0
     assert td == pytest.approx(_exact_crossing(40.0, M_YAW, D_YAW, 0.01, 0.05, 5.0), abs=1e-9)
@@ -186,8 +188,61 @@ def test_pitch_bound_diverges_with_reason():
     assert res.status == "diverged"
     reason = str(res.reason.item())
     assert "pitch" in reason and "85" in reason
+    assert reason.endswith(Divergence.PITCH.message(DivergenceLimits()))
     t_cross = -math.log(1 - math.radians(85.0) / 2.5) / 0.4
     assert t_cross < float(res.t_diverged) <= t_cross + 0.05 + 1e-9
+
+
+def test_position_bound_diverges_with_reason():
+    """u(t) = e^{−t/6} (m = 60 kg, d = 10 kg/s): x(t) = 6 (1 − e^{−t/6}) leaves a ±3 m box at t = 6 ln 2."""
+    veh = linear_vehicle(dofs=(0, 1, 2, 3, 4, 5))
+    limits = DivergenceLimits(max_position=3.0)
+    res = run_loop(
+        plant=veh, controller=FnController(lambda t, fb: np.zeros(6)), reference=SetPoint(np.zeros(6)),
+        actuators=Actuators(veh.thrusters), timing=Timing(6.0, 0.05), eta0=np.zeros(6),
+        nu0=np.array([1.0, 0, 0, 0, 0, 0]), limits=limits,
+    )
+    assert res.status == "diverged"
+    reason = str(res.reason.item())
+    assert "position" in reason and "±3 m" in reason
+    assert reason.endswith(Divergence.POSITION.message(limits))
+    t_cross = 6.0 * math.log(2.0)
+    assert t_cross < float(res.t_diverged) <= t_cross + 0.05 + 1e-9
+
+
+def test_overflowing_state_diverges_as_non_finite():
+    """A finite yaw torque of 1.7e308 N·m from t = 0.5 s on (m = 2 kg·m², no saturation): the RK4
+    sum k1 + 2k2 overflows to inf in the period after 0.5 s; no bound is checked before finiteness."""
+    veh = linear_vehicle()
+    ctrl = FnController(yaw_torque(lambda t: 1.7e308 if t > 0.5 - 1e-9 else 0.0))
+    res = run_loop(
+        plant=veh, controller=ctrl, reference=SetPoint(np.zeros(6)), actuators=Actuators(veh.thrusters, saturation=False),
+        timing=Timing(2.0, 0.05), eta0=np.zeros(6), nu0=np.zeros(6),
+    )
+    assert res.status == "diverged"
+    reason = str(res.reason.item())
+    assert "non-finite state" in reason and reason.endswith(Divergence.NON_FINITE.message(DivergenceLimits()))
+    assert float(res.t_diverged) == pytest.approx(0.55, abs=1e-9)
+    np.testing.assert_array_equal(res.valid, res.t < 0.5 + 1e-9)
+    assert np.isfinite(res.nu[res.valid]).all()
+
+
+def test_every_divergence_reason_names_its_bound():
+    """Each member's message says what was exceeded and by which bound (with its unit)."""
+    limits = DivergenceLimits(max_speed=1.5, max_rate=2.5, max_position=3.5, max_pitch=math.radians(60.0))
+    expected = {
+        Divergence.NON_FINITE: ("non-finite state",),
+        Divergence.SPEED: ("linear speed", "1.5 m/s"),
+        Divergence.RATE: ("angular rate", "2.5 rad/s"),
+        Divergence.POSITION: ("position", "±3.5 m"),
+        Divergence.PITCH: ("pitch", "60°"),
+        Divergence.COMMAND: ("command", "not finite"),
+    }
+    assert set(expected) == set(Divergence)
+    for member, words in expected.items():
+        message = member.message(limits)
+        assert all(w in message for w in words), (member, message)
+    assert 0 not in set(Divergence)  # 0 is the code of a run that did not diverge
 
 
 # ------------------------------------------------------- controller isolation
@@ -296,4 +351,6 @@ def test_non_finite_command_stops_the_run_even_though_saturation_would_hide_it()
                    timing=Timing(2.0, 0.05), eta0=np.zeros(6), nu0=np.zeros(6))
     assert res.status == "diverged"
     assert "not finite" in str(res.reason) and abs(float(res.t_diverged) - 0.5) < 1e-9
+    assert str(res.reason).endswith(Divergence.COMMAND.message(DivergenceLimits()))
     assert res.valid[res.t < 0.5].all() and not res.valid[res.t > 0.5].any()
+

@@ -29,6 +29,7 @@ import numpy as np
 
 from .actuators import Actuators, ThrusterConfig  # noqa: F401  (Actuators re-exported for callers of run_loop)
 from .contracts import Controller, declared  # noqa: F401  (Controller: the contract, re-exported)
+from .divergence import Divergence, DivergenceLimits
 from .rotations import body_to_inertial, jacobian_inverse
 from .vehicle.kernel import plant_params, rk4_steps
 from .vehicle.model import DOF_NAMES, VehicleModel
@@ -36,6 +37,7 @@ from .vehicle.model import DOF_NAMES, VehicleModel
 __all__ = [
     "Feedback",
     "Timing",
+    "Divergence",
     "DivergenceLimits",
     "Actuators",
     "Result",
@@ -81,16 +83,6 @@ class Timing:
     def n_steps(self) -> int:
         """Number of control periods N (the last sample is at N·dt_control ≈ duration)."""
         return int(math.floor(self.duration / self.dt_control + 1e-9))
-
-
-@dataclass(frozen=True)
-class DivergenceLimits:
-    """Physical bounds beyond which a run is declared diverged."""
-
-    max_speed: float = 20.0  # m/s, any body linear velocity component
-    max_rate: float = 20.0  # rad/s, any body angular rate
-    max_position: float = 1.0e5  # m
-    max_pitch: float = math.radians(85.0)  # rad, |θ| (J singular at ±90°)
 
 
 @dataclass
@@ -591,8 +583,8 @@ def run_loop(
             if not np.isfinite(u_cmd).all():  # saturation would hide an overflowing controller: stop those runs
                 bad_cmd = np.broadcast_to(~np.isfinite(u_cmd).all(axis=-1), (B,)) & (code == 0)
                 for i in np.flatnonzero(bad_cmd):
-                    code[i] = 6
-                    reasons[i] = f"diverged at t = {t:.3f} s: {_divergence_reason(6, limits)}"
+                    code[i] = Divergence.COMMAND
+                    reasons[i] = f"diverged at t = {t:.3f} s: {Divergence.COMMAND.message(limits)}"
                     t_div[i] = t
                     last_valid[i] = k
             u_app = actuators(t, u_cmd)
@@ -635,7 +627,7 @@ def run_loop(
             newly = (code != 0) & np.isnan(t_div)
             if newly.any():
                 for i in np.flatnonzero(newly):
-                    reasons[i] = f"diverged at t = {t_grid[k + 1]:.3f} s: {_divergence_reason(code[i], limits)}"
+                    reasons[i] = f"diverged at t = {t_grid[k + 1]:.3f} s: {Divergence(code[i]).message(limits)}"
                     t_div[i] = t_grid[k + 1]
                     last_valid[i] = k
                 if code.all():
@@ -712,14 +704,3 @@ def _estimation_truth(vehicles, nominal, core, signals, thrusters, single) -> di
 
 def _seed_sequence(seed) -> np.random.SeedSequence:
     return seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
-
-
-def _divergence_reason(code: int, limits: DivergenceLimits) -> str:
-    return {
-        1: "non-finite state",
-        2: f"a linear speed exceeded {limits.max_speed:g} m/s",
-        3: f"an angular rate exceeded {limits.max_rate:g} rad/s",
-        4: f"the position left the ±{limits.max_position:g} m box",
-        5: f"|pitch| exceeded {math.degrees(limits.max_pitch):.0f}° (J(η) singular at ±90°)",
-        6: "the controller's command is not finite (its internal states overflowed)",
-    }[int(code)]

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from auvftc.actuators import ThrusterConfig
+from auvftc.divergence import Divergence
 from auvftc.rotations import skew
 from auvftc.vehicle import VehicleModel, load_vehicle, rigid_body_mass
 from auvftc.vehicle.kernel import _derivative, plant_params, rk4_steps
@@ -203,11 +204,11 @@ def _limit_batch():
     eta = np.zeros((6, 6))
     nu = np.zeros((6, 6))
     nu[0, 0] = 0.5  # row 0: fine
-    nu[1, 1] = 2.5  # row 1: speed 2.5 > 2 m/s                      -> code 2
-    nu[2, 3] = 1.5  # row 2: roll rate 1.5 > 1 rad/s                -> code 3
-    eta[3, 0], nu[3, 0] = 99.99, 1.0  # row 3: x = 100.09 > 100 m     -> code 4
-    eta[4, 4], nu[4, 4] = np.radians(84.0), 0.5  # row 4: θ = 84° + 2.9° > 85° -> code 5
-    nu[5, 0], eta[5, 0] = 3.0, 500.0  # row 5: speed and position both violated: first bound (speed) -> code 2
+    nu[1, 1] = 2.5  # row 1: speed 2.5 > 2 m/s                      -> SPEED
+    nu[2, 3] = 1.5  # row 2: roll rate 1.5 > 1 rad/s                -> RATE
+    eta[3, 0], nu[3, 0] = 99.99, 1.0  # row 3: x = 100.09 > 100 m     -> POSITION
+    eta[4, 4], nu[4, 4] = np.radians(84.0), 0.5  # row 4: θ = 84° + 2.9° > 85° -> PITCH
+    nu[5, 0], eta[5, 0] = 3.0, 500.0  # row 5: speed and position both violated: first bound (speed) -> SPEED
     return veh, eta, nu, limits
 
 
@@ -216,7 +217,8 @@ def test_rows_exceeding_limits_get_code_and_keep_pre_step_state():
     tau = np.zeros((6, 6))
     vc = np.zeros((6, 3))
     eta, nu, eta_dot, code = kernel_step(veh, eta0, nu0, tau, vc, 0.1, 1, limits)
-    assert code.tolist() == [0, 2, 3, 4, 5, 2]
+    D = Divergence
+    assert code.tolist() == [0, D.SPEED, D.RATE, D.POSITION, D.PITCH, D.SPEED]
     np.testing.assert_array_equal(eta[1:], eta0[1:])
     np.testing.assert_array_equal(nu[1:], nu0[1:])
     # the good row moved
@@ -226,12 +228,12 @@ def test_rows_exceeding_limits_get_code_and_keep_pre_step_state():
     np.testing.assert_allclose(eta_dot[3], veh.kinematics(eta0[3], nu0[3]), atol=1e-15)
 
 
-def test_non_finite_row_gets_code_1_and_frozen_rows_are_skipped():
+def test_non_finite_row_gets_its_code_and_frozen_rows_are_skipped():
     veh, eta0, nu0, limits = _limit_batch()
     tau = np.zeros((6, 6))
-    tau[0, 0] = np.nan  # row 0 becomes non-finite -> code 1
+    tau[0, 0] = np.nan  # row 0 becomes non-finite
     eta, nu, _, code = kernel_step(veh, eta0, nu0, tau, np.zeros((6, 3)), 0.1, 1, limits)
-    assert code[0] == 1
+    assert code[0] == Divergence.NON_FINITE
     np.testing.assert_array_equal(eta[0], eta0[0])
     np.testing.assert_array_equal(nu[0], nu0[0])
     # rows flagged on entry are not integrated and keep their code

@@ -27,6 +27,8 @@ from typing import NamedTuple
 import numba as nb
 import numpy as np
 
+from ..divergence import Divergence
+
 __all__ = ["PlantParams", "plant_params", "rk4_steps"]
 
 
@@ -188,9 +190,9 @@ def rk4_steps(eta, nu, tau, vc, vcd, dt, nsub, limits, eta_dot, code, M_RB, M_A,
     time t_k + s being v_c + s v̇_c.
     Rows with code[b] != 0 on entry are frozen (not integrated). On exit eta_dot (B, 6)
     holds η̇ = J(η)ν of the new state and code[b] the first violated bound of
-    limits = [max_speed, max_rate, max_position, max_pitch] (codes 1 non-finite,
-    2 speed, 3 rate, 4 position, 5 pitch; worded in `simulation._divergence_reason`);
-    a row that violates a bound keeps the state it had before this call.
+    limits = [max_speed, max_rate, max_position, max_pitch], as the value of a
+    `auvftc.divergence.Divergence` member (NON_FINITE, SPEED, RATE, POSITION, PITCH,
+    tested in that order); a row that violates a bound keeps the state it had before this call.
     """
     nb_ = eta.shape[0]
     k1e = np.empty(6)
@@ -247,21 +249,21 @@ def rk4_steps(eta, nu, tau, vc, vcd, dt, nsub, limits, eta_dot, code, M_RB, M_A,
         c = 0
         for i in range(6):
             if not (np.isfinite(e[i]) and np.isfinite(n[i])):
-                c = 1
+                c = Divergence.NON_FINITE
         if c == 0:
             for i in range(3):
                 if abs(n[i]) > limits[0]:
-                    c = 2
+                    c = Divergence.SPEED
             if c == 0:
                 for i in range(3, 6):
                     if abs(n[i]) > limits[1]:
-                        c = 3
+                        c = Divergence.RATE
             if c == 0:
                 for i in range(3):
                     if abs(e[i]) > limits[2]:
-                        c = 4
+                        c = Divergence.POSITION
             if c == 0 and abs(e[4]) > limits[3]:
-                c = 5
+                c = Divergence.PITCH
         if c != 0:
             code[b] = c
             for i in range(6):
