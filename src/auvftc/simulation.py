@@ -1,18 +1,27 @@
 """The closed loop of docs/concepts/data-flow.md: reference → feedback → controller → actuators → plant.
 
-One control period of length dt_control, for k = 0 … N−1 (t_k = k·dt_control):
+One control period of length dt_control, for k = 0 … N−1 (t_k = k·dt_control), runs these
+phases in order (`PHASES`, one method each of `_Loop`):
 
-1. feedback y_k from the plant state (``true-state``: η, ν exactly);
-2. reference sample r(t_k) = (η_d, η̇_d, η̈_d);
-3. u_cmd = controller.step(t_k, y_k, r(t_k)) (the controller advances its own states);
-4. u_applied = actuators(t_k, u_cmd) (saturation, then thruster faults), τ = B u_applied;
-5. the plant (true vehicle) is integrated with `substeps` fixed RK4 steps of
-   dt_plant = dt_control / substeps, with τ, τ_d and the current held over the period.
+1. reference: the sample r(t_k) = (η_d, η̇_d, η̈_d);
+2. sense: the sensors measure y_k = [η, ν] from the plant state (if there are sensors);
+3. filter: the measurement filter filters y_k (if there is one);
+4. observe: the controller's feedback — the true state η, ν (``true-state``), the filtered
+   measurement (``measured``) or the observer's estimates (``observer``);
+5. control: u_cmd = controller.step(t_k, feedback, r(t_k)) (the controller advances its own states);
+6. actuate: u_applied = actuators(t_k, u_cmd) (saturation, then thruster faults), τ = B u_applied;
+7. log: sample k of the state, reference, commands and forces;
+8. integrate: the plant (true vehicle) is integrated with `substeps` fixed RK4 steps of
+   dt_plant = dt_control / substeps, with τ, τ_d and the current held over the period;
+9. check: the runs that left their bounds in this period are marked diverged.
+
+At the last sample t_N only phases 1–7 run.
 
 Runs are batched along a leading axis (a single run is a batch of one, reported
-with batch shape ``()``). After every period each run is checked for divergence:
-non-finite state, a linear speed or angular rate beyond the configured bound, a
-position beyond its bound or |θ| too close to ±90° (where J(η) is singular). A
+with batch shape ``()``). After every period each run is checked for divergence
+(`auvftc.divergence.Divergence`): non-finite state, a linear speed or angular rate beyond
+the configured bound, a position beyond its bound or |θ| too close to ±90° (where J(η) is
+singular); a non-finite controller command is checked in the control phase. A
 diverged run is frozen from then on; its status becomes ``"diverged"`` with the
 time and the reason, and its `valid` mask ends at its last good sample.
 """
@@ -390,6 +399,10 @@ def _jsonable(obj):
     return obj
 
 
+#: The phases of one control period, in order (methods of `_Loop`).
+PHASES = ("reference", "sense", "filter", "observe", "control", "actuate", "log", "integrate", "check")
+
+
 def run_loop(
     *,
     plant: VehicleModel | list[VehicleModel],
@@ -434,237 +447,333 @@ def run_loop(
     no controller diagnostics (except those named in `keep_diagnostics`, e.g. the reference-model
     output ``eta_R`` a metric reads), measurements or fault flags. A campaign that keeps only
     metrics saves a (T, B, ...) array for each.
-    """
-    single = np.ndim(eta0) == 1
-    eta = np.array(np.atleast_2d(eta0), dtype=float)
-    nu = np.array(np.atleast_2d(nu0), dtype=float)
-    B = eta.shape[0]
-    if nu.shape != (B, 6) or eta.shape != (B, 6):
-        raise ValueError(f"initial state: eta and nu must be (B, 6), got {eta.shape} and {nu.shape}")
-    vehicles = plant if isinstance(plant, (list, tuple)) else [plant]
-    dofs = vehicles[0].dofs
-    inactive = [i for i in range(6) if i not in dofs]
-    eta[:, inactive] = 0.0
-    nu[:, inactive] = 0.0
-    params = plant_params(vehicles, B)
-    lim = np.array([limits.max_speed, limits.max_rate, limits.max_position, limits.max_pitch])
-    m = vehicles[0].m
-    N = timing.n_steps
-    T = N + 1
-    t_grid = np.arange(T) * timing.dt_control
 
+    Each control period runs the phases of `_Loop` in the order of `PHASES`: reference, sense,
+    filter, observe, control, actuate, log, then (except after the last sample) integrate and
+    check.
+    """
+    loop = _Loop(plant, controller, reference, actuators, timing, eta0, nu0, environment, sensors, measurement_filter,
+                 feedback, observer, nominal, seed, limits, record, keep_diagnostics)
+    for phase in ("reference", "sense", "filter", "observe"):  # the feedback at t = 0 the controller starts from
+        getattr(loop, phase)(0, 0.0)
+    controller.reset(0.0, loop.fb, loop.ref)
+    per_sample = [getattr(loop, name) for name in PHASES[:-2]]
+    integrate, check = loop.integrate, loop.check
+    N, t_grid, code = loop.N, loop.t_grid, loop.code
+    report_every = max(1, N // 100)
+    t_start = _time.perf_counter()
+    with np.errstate(all="ignore"):
+        for k in range(N + 1):
+            t = t_grid[k]
+            for phase in per_sample:
+                phase(k, t)
+            if k == N or code.all():
+                break
+            integrate(k, t)
+            if check(k, t):
+                break
+            if progress is not None and (k % report_every == 0):
+                progress((k + 1) / N)
+    wall = _time.perf_counter() - t_start
+    if progress is not None:
+        progress(1.0)
+    return loop.result(wall)
+
+
+class _Loop:
+    """One closed-loop simulation of a batch of B runs: components, per-run state, logs and phases.
+
+    The state is kept (B, ...) (a single run is a batch of one, reported without the batch
+    axis); the logs are preallocated (T, B, ...) arrays, T = N + 1 samples. Each phase is a
+    method ``phase(k, t)`` for the sample k at time t = k·dt_control; phases pass what they
+    produce on through attributes: `ref` (reference), `y` (sense, filter), `fb` (observe),
+    `u_cmd` (control), `u_app`, `u_prev` and `tau` (actuate).
+    """
+
+    def __init__(self, plant, controller, reference, actuators, timing, eta0, nu0, environment, sensors,
+                 measurement_filter, feedback, observer, nominal, seed, limits, record, keep_diagnostics):
+        self.single = np.ndim(eta0) == 1
+        self.eta = np.array(np.atleast_2d(eta0), dtype=float)
+        self.nu = np.array(np.atleast_2d(nu0), dtype=float)
+        self.B = B = self.eta.shape[0]
+        if self.nu.shape != (B, 6) or self.eta.shape != (B, 6):
+            raise ValueError(f"initial state: eta and nu must be (B, 6), got {self.eta.shape} and {self.nu.shape}")
+        self.vehicles = plant if isinstance(plant, (list, tuple)) else [plant]
+        self.dofs = self.vehicles[0].dofs
+        inactive = [i for i in range(6) if i not in self.dofs]
+        self.eta[:, inactive] = 0.0
+        self.nu[:, inactive] = 0.0
+        self.params = plant_params(self.vehicles, B)
+        self.limits = limits
+        self.lim = np.array([limits.max_speed, limits.max_rate, limits.max_position, limits.max_pitch])
+        self.timing, self.N = timing, timing.n_steps
+        self.t_grid = np.arange(self.N + 1) * timing.dt_control
+        _check_options(record, feedback, sensors, observer)
+        self.controller, self._reference, self.actuators, self.environment = controller, reference, actuators, environment
+        self.sensors, self.measurement_filter, self.feedback, self.observer = sensors, measurement_filter, feedback, observer
+        self.nominal, self.keep_diagnostics = nominal, keep_diagnostics
+        self.full_record = record == "all"
+        self.active_mask = np.zeros(6, dtype=bool)
+        self.active_mask[list(self.dofs)] = True
+        # what the observer and the controller declare (auvftc.contracts): y = [η, ν] for observers
+        # that measure the whole state (e.g. seed 004's FTESO); the controller's lumped-dynamics
+        # estimate for observers that use it (seeds 000/001)
+        self.observes_state = observer is not None and declared("observer", observer, "measures") == "state"
+        self.passes_lumped = observer is not None and declared("observer", observer, "uses_controller_estimate")
+        self.controller_lumped = declared("controller", controller, "provides_lumped_estimate")
+        self._reset_components(seed)
+        self._allocate_logs()
+        self.u_prev = np.zeros(((B,) if not self.single else ()) + (self.vehicles[0].m,))
+        # per run: the Divergence value (0 while it runs), its last good sample, time and reason
+        self.code = np.zeros(B, dtype=np.int64)
+        self.last_valid = np.full(B, self.N)
+        self.t_div = np.full(B, np.nan)
+        self.reasons = np.array([""] * B, dtype=object)
+        # the plant step's inputs and output: current, its rate, τ + τ_d and η̇ = J(η)ν
+        self.vc = np.zeros((B, 3))
+        self.vc_dot = np.zeros((B, 3))
+        self.tau_total = np.zeros((B, 6))
+        self.eta_dot = body_to_inertial(self.eta, self.nu)
+
+    def _allocate_logs(self) -> None:
+        """The (T, B, ...) logs, NaN-filled: all of them, or with record="metrics" what the metrics read."""
+        T, B, m = self.N + 1, self.B, self.vehicles[0].m
+        with_observer = self.observer is not None
+        # record="metrics": the tracking and effort metrics read η, η_d, u_cmd (commanded energy) and
+        # u_applied; the estimation metrics also read what `_estimation_truth` needs (ν, τ and the environment)
+        keep = set(_CORE_LOGS) if self.full_record else {"eta", "eta_ref", "u_cmd", "u_applied"} | ({"nu", "tau"} if with_observer else set())
+        widths = {"eta": 6, "nu": 6, "eta_ref": 6, "eta_dot_ref": 6, "u_cmd": m, "u_applied": m, "tau": 6}
+        self.logs = logs = {name: np.full((T, B, width), np.nan) for name, width in widths.items() if name in keep}
+        self.log_env = self.environment is not None and (self.full_record or with_observer)
+        if self.sensors is not None and self.full_record:
+            logs["y"] = np.full((T, B, 12), np.nan)
+            if self.measurement_filter is not None:
+                logs["y_filtered"] = np.full((T, B, 12), np.nan)
+            logs["sensor_faults_active"] = np.zeros((T, B, len(self.sensors.faults)), dtype=bool)
+        if self.log_env:
+            logs["v_c"] = np.full((T, B, 3), np.nan)
+            logs["tau_d"] = np.full((T, B, 6), np.nan)
+        if self.actuators.faults and self.full_record:
+            logs["thruster_faults_active"] = np.zeros((T, B, len(self.actuators.faults)), dtype=bool)
+        self.est_logs: dict[str, np.ndarray] = {}  # allocated at the first estimate (its shape)
+        self.diag_logs: dict[str, np.ndarray] = {}  # allocated at the first diagnostic of each name
+        self.log_eta, self.log_eta_ref, self.log_u_applied, self.log_u_cmd = (logs[n] for n in ("eta", "eta_ref", "u_applied", "u_cmd"))
+        self.log_nu, self.log_tau, self.log_eta_dot_ref = (logs.get(n) for n in ("nu", "tau", "eta_dot_ref"))
+        self.log_thruster_faults = logs.get("thruster_faults_active")
+
+    def _reset_components(self, seed) -> None:
+        """Reset the environment and the sensors with their random streams, the filter and the actuators."""
+        rng_env, rng_sens = _random_streams(seed, self.single, self.B)
+        batch_shape = () if self.single else (self.B,)
+        if self.environment is not None:
+            self.environment.reset(0.0, rng_env, batch_shape)
+        if self.sensors is not None:
+            self.sensors.reset(0.0, rng_sens, batch_shape)
+            if self.measurement_filter is not None:
+                self.measurement_filter.reset()
+        self.actuators.reset()
+
+    def _view(self, x):
+        """x without the batch axis for a single run."""
+        return x[0] if self.single else x
+
+    # ------------------------------------------------------------------ phases
+    def reference(self, k, t) -> None:
+        """r(t_k) = (η_d, η̇_d, η̈_d)."""
+        self.ref = self._reference(t)
+
+    def sense(self, k, t) -> None:
+        """y_k = [η, ν] measured by the sensors (noise, faults) from the true state; None without sensors."""
+        if self.sensors is None:
+            self.y = None
+            return
+        meas = self.sensors.measure(t, self._view(self.eta), self._view(self.nu))
+        self.y = meas.y
+        if self.full_record:
+            self.logs["y"][k] = meas.y
+            self.logs["sensor_faults_active"][k] = meas.faults_active
+
+    def filter(self, k, t) -> None:
+        """y_k filtered by the measurement filter, if there is one."""
+        if self.y is None or self.measurement_filter is None:
+            return
+        self.y = self.measurement_filter(self.y)
+        if self.full_record:
+            self.logs["y_filtered"][k] = self.y
+
+    def observe(self, k, t) -> None:
+        """The controller's `Feedback`: the true state, the (filtered) measurement or the observer's estimates.
+
+        The controller gets copies: it must not be able to touch the plant state.
+        """
+        if self.y is None or self.feedback == "true-state":
+            self.fb = Feedback(self._view(self.eta).copy(), self._view(self.nu).copy(), self._view(self.eta_dot).copy())
+            return
+        # channels of inactive DOFs are not measured (NaN): they are zero by construction
+        eta_m = np.where(self.active_mask, self.y[..., :6], 0.0)
+        if self.feedback == "measured" or self.observes_state:
+            nu_m = np.where(self.active_mask, self.y[..., 6:], 0.0)
+        if self.feedback == "measured":
+            self.fb = Feedback(eta_m, nu_m, body_to_inertial(eta_m, nu_m))
+            return
+        est = self._estimate(k, t, np.concatenate([eta_m, nu_m], axis=-1) if self.observes_state else eta_m)
+        if self.observes_state:  # the observer only adds its disturbance estimate to the measured state
+            self.fb = Feedback(eta_m, nu_m, body_to_inertial(eta_m, nu_m), est.disturbance, est)
+        else:
+            nu_hat = np.einsum("...ij,...j->...i", jacobian_inverse(eta_m), est.eta_dot)
+            self.fb = Feedback(eta_m, nu_hat, np.asarray(est.eta_dot).copy(), est.disturbance, est)
+
+    def _estimate(self, k, t, y_obs):
+        """The observer's `Estimate` from y_obs and the previous saturated command (reset at k = 0), logged."""
+        observer = self.observer
+        if k == 0:
+            observer.reset(t, y_obs)
+        if self.passes_lumped:
+            est = observer.update(t, y_obs, self.u_prev, lumped=self.controller.lumped_estimate if self.controller_lumped else None)
+        else:
+            est = observer.update(t, y_obs, self.u_prev)
+        for name, val in (("eta", est.eta), ("eta_dot", est.eta_dot), ("disturbance", est.disturbance), ("output_error", est.output_error)):
+            if val is None:
+                continue
+            buf = self.est_logs.get(name)
+            if buf is None:
+                buf = self.est_logs[name] = np.full((self.N + 1, self.B) + np.shape(val)[0 if self.single else 1 :], np.nan)
+            buf[k] = val
+        return est
+
+    def control(self, k, t) -> None:
+        """u_cmd = controller.step(t, feedback, r(t)); a non-finite command stops its run (Divergence.COMMAND).
+
+        Saturation would hide an overflowing controller, hence the check before the actuators.
+        """
+        self.u_cmd = u_cmd = np.asarray(self.controller.step(t, self.fb, self.ref), dtype=float)
+        if not np.isfinite(u_cmd).all():
+            bad = np.broadcast_to(~np.isfinite(u_cmd).all(axis=-1), (self.B,)) & (self.code == 0)
+            for i in np.flatnonzero(bad):
+                self.code[i] = Divergence.COMMAND
+                self._diverged(i, t, k)
+
+    def actuate(self, k, t) -> None:
+        """u_applied = actuators(t, u_cmd) (saturation, then thruster faults); τ = B u_applied.
+
+        The observer of the next period gets the saturated command sat(u_cmd).
+        """
+        self.u_app = self.actuators(t, self.u_cmd)
+        self.u_prev = self.actuators.thrusters.saturate(self.u_cmd)
+        self.tau = self.actuators.thrusters.force(self.u_app)
+
+    def log(self, k, t) -> None:
+        """Sample k of the state, reference, commands, forces, thruster-fault flags and diagnostics."""
+        self.log_eta[k] = self.eta
+        self.log_eta_ref[k] = self.ref.eta
+        self.log_u_applied[k] = self.u_app
+        self.log_u_cmd[k] = self.u_cmd
+        if self.log_nu is not None:
+            self.log_nu[k] = self.nu
+            self.log_tau[k] = self.tau
+        if self.log_eta_dot_ref is not None:
+            self.log_eta_dot_ref[k] = self.ref.eta_dot
+        if self.log_thruster_faults is not None:
+            self.log_thruster_faults[k] = self.actuators.active(t, self.B)
+        if self.full_record or self.keep_diagnostics:  # record="metrics" keeps only the named ones (none in most campaigns)
+            diag = self.controller.diagnostics
+            items = diag.items() if self.full_record else ((n, diag[n]) for n in self.keep_diagnostics if n in diag)
+            for name, val in items:
+                buf = self.diag_logs.get(name)
+                if buf is None:
+                    shape = np.shape(val)[0 if self.single else 1 :]
+                    buf = self.diag_logs[name] = np.full((self.N + 1, self.B) + shape, np.nan)
+                buf[k] = val
+
+    def integrate(self, k, t) -> None:
+        """The plant over [t_k, t_k+1]: `substeps` RK4 steps with τ + τ_d and the current held (logged here).
+
+        The compiled step also checks the new state against the limits (`rk4_steps`).
+        """
+        if self.environment is not None:
+            vc_k, tau_d = self.environment.sample(t, self._view(self.eta))
+            self.vc[:] = vc_k
+            self.vc_dot[:] = self.environment.current_rate(t)
+            self.tau_total[:] = self.tau + tau_d
+            if self.log_env:
+                self.logs["v_c"][k] = self.vc
+                self.logs["tau_d"][k] = tau_d
+        else:
+            self.tau_total[:] = self.tau
+        timing = self.timing
+        rk4_steps(self.eta, self.nu, self.tau_total, self.vc, self.vc_dot, timing.dt_plant, timing.substeps,
+                  self.lim, self.eta_dot, self.code, *self.params)
+
+    def check(self, k, t) -> bool:
+        """Record the runs the plant step stopped in this period (diverged at t_k+1); True if no run is left."""
+        newly = (self.code != 0) & np.isnan(self.t_div)
+        if not newly.any():
+            return False
+        for i in np.flatnonzero(newly):
+            self._diverged(i, self.t_grid[k + 1], k)
+        return bool(self.code.all())
+
+    def _diverged(self, i, t, k) -> None:
+        """Run i diverged at time t (reason in code[i]); its last good sample is k."""
+        self.reasons[i] = f"diverged at t = {t:.3f} s: {Divergence(self.code[i]).message(self.limits)}"
+        self.t_div[i] = t
+        self.last_valid[i] = k
+
+    # ------------------------------------------------------------------ result
+    def result(self, wall: float) -> Result:
+        """The logs as a `Result` ((B, T, ...), or (T, ...) for a single run) with status and reasons."""
+        N, logs, view = self.N, self.logs, self._view
+        if self.log_env and N > 0:  # the last sample has no period after it: hold the last values
+            logs["v_c"][N] = logs["v_c"][N - 1]
+            logs["tau_d"][N] = logs["tau_d"][N - 1]
+        valid = np.arange(N + 1)[None, :] <= self.last_valid[:, None]  # (B, T)
+        status = np.where(self.code == 0, "ok", "diverged").astype(object)
+
+        def out(buf):  # (T, B, ...) -> (B, T, ...), or (T, ...) for a single run
+            a = np.moveaxis(buf, 0, 1)
+            return a[0] if self.single else a
+
+        signals = {name: out(buf) for name, buf in logs.items() if name not in _CORE_LOGS}
+        core = {name: (out(logs[name]) if name in logs else None) for name in _CORE_LOGS}
+        if self.observer is not None:
+            thrusters = self.actuators.thrusters
+            signals.update(_estimation_truth(self.vehicles, self.nominal or self.vehicles[0], core, signals, thrusters, self.single))
+        return Result(
+            t=self.t_grid,
+            **core,
+            signals=signals,
+            estimates={name: out(buf) for name, buf in self.est_logs.items()},
+            valid=view(valid),
+            status=np.asarray(view(status), dtype=object),
+            reason=np.asarray(view(self.reasons), dtype=object),
+            t_diverged=np.asarray(view(self.t_div)),
+            dofs=tuple(self.dofs),
+            thruster_names=tuple(self.actuators.thrusters.names),
+            diagnostics={k: out(v) for k, v in self.diag_logs.items()},
+            wall_time=wall,
+        )
+
+
+def _check_options(record, feedback, sensors, observer) -> None:
     if record not in ("all", "metrics"):
         raise ValueError(f"record: must be 'all' or 'metrics', got {record!r}")
-    full_record = record == "all"
-    # record="metrics": the tracking and effort metrics read η, η_d, u_cmd (commanded energy) and
-    # u_applied; the estimation metrics also read what `_estimation_truth` needs (ν, τ and the environment)
-    keep = set(_CORE_LOGS) if full_record else {"eta", "eta_ref", "u_cmd", "u_applied"} | ({"nu", "tau"} if observer is not None else set())
-    logs = {
-        name: np.full((T, B, width), np.nan)
-        for name, width in (("eta", 6), ("nu", 6), ("eta_ref", 6), ("eta_dot_ref", 6), ("u_cmd", m), ("u_applied", m), ("tau", 6))
-        if name in keep
-    }
-    log_env = environment is not None and (full_record or observer is not None)
-    diag_logs: dict[str, np.ndarray] = {}
     if feedback not in ("true-state", "measured", "observer"):
         raise ValueError(f"feedback: must be 'true-state', 'measured' or 'observer', got {feedback!r}")
     if feedback in ("measured", "observer") and sensors is None:
         raise ValueError(f"feedback: {feedback!r} needs sensors")
     if feedback == "observer" and observer is None:
         raise ValueError("feedback: 'observer' needs an observer")
-    batch_shape = () if single else (B,)
+
+
+def _random_streams(seed, single: bool, B: int):
+    """The environment's and the sensors' generators: one pair, or one pair per run for a list of seeds."""
     if isinstance(seed, (list, tuple)):  # one seed per run: run i's streams come from seed i only
         if single or len(seed) != B:
             raise ValueError(f"seed: {len(seed)} per-run seeds for a batch of {B if not single else 'one run'}")
         pairs = [_seed_sequence(s).spawn(2) for s in seed]
-        rng_env = [np.random.default_rng(p[0]) for p in pairs]
-        rng_sens = [np.random.default_rng(p[1]) for p in pairs]
-    else:
-        ss_env, ss_sens = _seed_sequence(seed).spawn(2)
-        rng_env, rng_sens = np.random.default_rng(ss_env), np.random.default_rng(ss_sens)
-    if environment is not None:
-        environment.reset(0.0, rng_env, batch_shape)
-    if sensors is not None:
-        sensors.reset(0.0, rng_sens, batch_shape)
-        if full_record:
-            logs["y"] = np.full((T, B, 12), np.nan)
-        if measurement_filter is not None:
-            measurement_filter.reset()
-            if full_record:
-                logs["y_filtered"] = np.full((T, B, 12), np.nan)
-        if full_record:
-            logs["sensor_faults_active"] = np.zeros((T, B, len(sensors.faults)), dtype=bool)
-    if log_env:
-        logs["v_c"] = np.full((T, B, 3), np.nan)
-        logs["tau_d"] = np.full((T, B, 6), np.nan)
-    est_logs: dict[str, np.ndarray] = {}
-    u_prev = np.zeros(((B,) if not single else ()) + (m,))
-    actuators.reset()
-    if actuators.faults and full_record:
-        logs["thruster_faults_active"] = np.zeros((T, B, len(actuators.faults)), dtype=bool)
-    code = np.zeros(B, dtype=np.int64)
-    last_valid = np.full(B, T - 1)
-    t_div = np.full(B, np.nan)
-    reasons = np.array([""] * B, dtype=object)
-    vc = np.zeros((B, 3))
-    vc_dot = np.zeros((B, 3))
-    tau_total = np.zeros((B, 6))
-    eta_dot = body_to_inertial(eta, nu)
-
-    def view(x):
-        return x[0] if single else x
-
-    def observe(t):
-        """Feedback for the controller at time t, logging measurements on the way."""
-        if sensors is None:
-            return Feedback(view(eta).copy(), view(nu).copy(), view(eta_dot).copy())
-        meas = sensors.measure(t, view(eta), view(nu))
-        y = meas.y
-        if full_record:
-            logs["y"][k] = y
-            logs["sensor_faults_active"][k] = meas.faults_active
-        if measurement_filter is not None:
-            y = measurement_filter(y)
-            if full_record:
-                logs["y_filtered"][k] = y
-        if feedback == "true-state":
-            return Feedback(view(eta).copy(), view(nu).copy(), view(eta_dot).copy())
-        # channels of inactive DOFs are not measured (NaN): they are zero by construction
-        eta_m = np.where(active_mask, y[..., :6], 0.0)
-        if feedback == "measured":
-            nu_m = np.where(active_mask, y[..., 6:], 0.0)
-            return Feedback(eta_m, nu_m, body_to_inertial(eta_m, nu_m))
-        if observes_state:
-            nu_m = np.where(active_mask, y[..., 6:], 0.0)
-            y_obs = np.concatenate([eta_m, nu_m], axis=-1)
-        else:
-            y_obs = eta_m
-        if k == 0:
-            observer.reset(t, y_obs)
-        if passes_lumped:
-            est = observer.update(t, y_obs, u_prev, lumped=controller.lumped_estimate if controller_lumped else None)
-        else:
-            est = observer.update(t, y_obs, u_prev)
-        for name, val in (("eta", est.eta), ("eta_dot", est.eta_dot), ("disturbance", est.disturbance), ("output_error", est.output_error)):
-            if val is None:
-                continue
-            buf = est_logs.get(name)
-            if buf is None:
-                buf = est_logs[name] = np.full((T, B) + np.shape(val)[0 if single else 1 :], np.nan)
-            buf[k] = val
-        if observes_state:  # the observer only adds its disturbance estimate to the measured state
-            return Feedback(eta_m, nu_m, body_to_inertial(eta_m, nu_m), est.disturbance, est)
-        nu_hat = np.einsum("...ij,...j->...i", jacobian_inverse(eta_m), est.eta_dot)
-        return Feedback(eta_m, nu_hat, np.asarray(est.eta_dot).copy(), est.disturbance, est)
-
-    # what the observer and the controller declare (auvftc.contracts): y = [η, ν] for observers
-    # that measure the whole state (e.g. seed 004's FTESO); the controller's lumped-dynamics
-    # estimate for observers that use it (seeds 000/001)
-    observes_state = observer is not None and declared("observer", observer, "measures") == "state"
-    passes_lumped = observer is not None and declared("observer", observer, "uses_controller_estimate")
-    controller_lumped = declared("controller", controller, "provides_lumped_estimate")
-
-    active_mask = np.zeros(6, dtype=bool)
-    active_mask[list(dofs)] = True
-    log_eta, log_eta_ref, log_u_applied = logs["eta"], logs["eta_ref"], logs["u_applied"]
-    log_nu, log_u_cmd, log_tau, log_eta_dot_ref = (logs.get(n) for n in ("nu", "u_cmd", "tau", "eta_dot_ref"))
-    k = 0
-    ref = reference(0.0)
-    controller.reset(0.0, observe(0.0), ref)
-    t_start = _time.perf_counter()
-    report_every = max(1, N // 100)
-    with np.errstate(all="ignore"):
-        for k in range(T):
-            t = t_grid[k]
-            ref = reference(t)
-            # the controller gets copies: it must not be able to touch the plant state
-            fb = observe(t)
-            u_cmd = np.asarray(controller.step(t, fb, ref), dtype=float)
-            if not np.isfinite(u_cmd).all():  # saturation would hide an overflowing controller: stop those runs
-                bad_cmd = np.broadcast_to(~np.isfinite(u_cmd).all(axis=-1), (B,)) & (code == 0)
-                for i in np.flatnonzero(bad_cmd):
-                    code[i] = Divergence.COMMAND
-                    reasons[i] = f"diverged at t = {t:.3f} s: {Divergence.COMMAND.message(limits)}"
-                    t_div[i] = t
-                    last_valid[i] = k
-            u_app = actuators(t, u_cmd)
-            u_prev = actuators.thrusters.saturate(u_cmd)
-            tau = actuators.thrusters.force(u_app)
-            log_eta[k] = eta
-            log_eta_ref[k] = ref.eta
-            log_u_applied[k] = u_app
-            log_u_cmd[k] = u_cmd
-            if log_nu is not None:
-                log_nu[k] = nu
-                log_tau[k] = tau
-            if log_u_cmd is not None:
-                log_u_cmd[k] = u_cmd
-            if log_eta_dot_ref is not None:
-                log_eta_dot_ref[k] = ref.eta_dot
-            if actuators.faults and full_record:
-                logs["thruster_faults_active"][k] = actuators.active(t, B)
-            if full_record or keep_diagnostics:  # record="metrics" keeps only the named ones (none in most campaigns)
-                diag = controller.diagnostics
-                for name, val in (diag.items() if full_record else ((n, diag[n]) for n in keep_diagnostics if n in diag)):
-                    buf = diag_logs.get(name)
-                    if buf is None:
-                        shape = np.shape(val)[0 if single else 1 :]
-                        buf = diag_logs[name] = np.full((T, B) + shape, np.nan)
-                    buf[k] = val
-            if k == N or code.all():
-                break
-            if environment is not None:
-                vc_k, tau_d = environment.sample(t, view(eta))
-                vc[:] = vc_k
-                vc_dot[:] = environment.current_rate(t)
-                tau_total[:] = tau + tau_d
-                if log_env:
-                    logs["v_c"][k] = vc
-                    logs["tau_d"][k] = tau_d
-            else:
-                tau_total[:] = tau
-            rk4_steps(eta, nu, tau_total, vc, vc_dot, timing.dt_plant, timing.substeps, lim, eta_dot, code, *params)
-            newly = (code != 0) & np.isnan(t_div)
-            if newly.any():
-                for i in np.flatnonzero(newly):
-                    reasons[i] = f"diverged at t = {t_grid[k + 1]:.3f} s: {Divergence(code[i]).message(limits)}"
-                    t_div[i] = t_grid[k + 1]
-                    last_valid[i] = k
-                if code.all():
-                    break
-            if progress is not None and (k % report_every == 0):
-                progress((k + 1) / N)
-    wall = _time.perf_counter() - t_start
-    if progress is not None:
-        progress(1.0)
-    if log_env and N > 0:  # the last sample has no period after it: hold the last values
-        logs["v_c"][N] = logs["v_c"][N - 1]
-        logs["tau_d"][N] = logs["tau_d"][N - 1]
-    valid = np.arange(T)[None, :] <= last_valid[:, None]  # (B, T)
-    status = np.where(code == 0, "ok", "diverged").astype(object)
-
-    def out(buf):  # (T, B, ...) -> (B, T, ...), or (T, ...) for a single run
-        a = np.moveaxis(buf, 0, 1)
-        return a[0] if single else a
-
-    signals = {name: out(buf) for name, buf in logs.items() if name not in _CORE_LOGS}
-    core = {name: (out(logs[name]) if name in logs else None) for name in _CORE_LOGS}
-    if observer is not None:
-        signals.update(_estimation_truth(vehicles, nominal or vehicles[0], core, signals, actuators.thrusters, single))
-    return Result(
-        t=t_grid,
-        **core,
-        signals=signals,
-        estimates={name: out(buf) for name, buf in est_logs.items()},
-        valid=view(valid),
-        status=np.asarray(view(status), dtype=object),
-        reason=np.asarray(view(reasons), dtype=object),
-        t_diverged=np.asarray(view(t_div)),
-        dofs=tuple(dofs),
-        thruster_names=tuple(actuators.thrusters.names),
-        diagnostics={k: out(v) for k, v in diag_logs.items()},
-        wall_time=wall,
-    )
+        return [np.random.default_rng(p[0]) for p in pairs], [np.random.default_rng(p[1]) for p in pairs]
+    ss_env, ss_sens = _seed_sequence(seed).spawn(2)
+    return np.random.default_rng(ss_env), np.random.default_rng(ss_sens)
 
 
 _CORE_LOGS = ("eta", "nu", "eta_ref", "eta_dot_ref", "u_cmd", "u_applied", "tau")
