@@ -15,7 +15,7 @@ import pytest
 from auvftc.actuators import ThrusterConfig
 from auvftc.references import SetPoint
 from auvftc.actuators import Actuators
-from auvftc.simulation import Divergence, DivergenceLimits, Timing, run_loop
+from auvftc.simulation import PHASES, Divergence, DivergenceLimits, Timing, run_loop
 from auvftc.vehicle import VehicleModel, load_vehicle
 
 M_YAW, D_YAW = 2.0, 2.0  # time constant m/d = 1 s
@@ -354,3 +354,14 @@ def test_non_finite_command_stops_the_run_even_though_saturation_would_hide_it()
     assert str(res.reason).endswith(Divergence.COMMAND.message(DivergenceLimits()))
     assert res.valid[res.t < 0.5].all() and not res.valid[res.t > 0.5].any()
 
+
+# ------------------------------------------------------------------ phase timer
+def test_phase_times_cover_every_phase_and_do_not_change_the_run():
+    times = {"control": 0.0}  # an existing entry is added to, not replaced
+    timed = run_yaw(FnController(yaw_torque(lambda t: math.sin(t))), 1.0, 0.1, 2, phase_times=times)
+    plain = run_yaw(FnController(yaw_torque(lambda t: math.sin(t))), 1.0, 0.1, 2)
+    assert set(times) == set(PHASES)
+    assert all(v > 0.0 for v in times.values()), times
+    assert sum(times.values()) <= timed.wall_time
+    for name in ("eta", "nu", "u_cmd", "u_applied", "tau", "valid"):
+        np.testing.assert_array_equal(getattr(timed, name), getattr(plain, name))

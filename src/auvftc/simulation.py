@@ -399,7 +399,7 @@ def _jsonable(obj):
     return obj
 
 
-#: The phases of one control period, in order (methods of `_Loop`).
+#: The phases of one control period, in order (methods of `_Loop`; the names `phase_times` uses).
 PHASES = ("reference", "sense", "filter", "observe", "control", "actuate", "log", "integrate", "check")
 
 
@@ -423,6 +423,7 @@ def run_loop(
     progress: Callable[[float], None] | None = None,
     record: str = "all",
     keep_diagnostics: tuple[str, ...] = (),
+    phase_times: dict[str, float] | None = None,
 ) -> Result:
     """Simulate the closed loop for a batch of runs (eta0, nu0 of shape (B, 6) or (6,)).
 
@@ -450,7 +451,9 @@ def run_loop(
 
     Each control period runs the phases of `_Loop` in the order of `PHASES`: reference, sense,
     filter, observe, control, actuate, log, then (except after the last sample) integrate and
-    check.
+    check. `phase_times`, if given a dict, accumulates the wall time in seconds spent in each
+    phase under its name (`time.perf_counter`; the controller's reset before the first period
+    is not counted); without it the phases are not timed.
     """
     loop = _Loop(plant, controller, reference, actuators, timing, eta0, nu0, environment, sensors, measurement_filter,
                  feedback, observer, nominal, seed, limits, record, keep_diagnostics)
@@ -459,6 +462,9 @@ def run_loop(
     controller.reset(0.0, loop.fb, loop.ref)
     per_sample = [getattr(loop, name) for name in PHASES[:-2]]
     integrate, check = loop.integrate, loop.check
+    if phase_times is not None:
+        per_sample = [_timed(name, phase, phase_times) for name, phase in zip(PHASES, per_sample)]
+        integrate, check = _timed("integrate", integrate, phase_times), _timed("check", check, phase_times)
     N, t_grid, code = loop.N, loop.t_grid, loop.code
     report_every = max(1, N // 100)
     t_start = _time.perf_counter()
@@ -478,6 +484,20 @@ def run_loop(
     if progress is not None:
         progress(1.0)
     return loop.result(wall)
+
+
+def _timed(name: str, phase: Callable, times: dict[str, float]) -> Callable:
+    """`phase` that adds its wall time (s) to times[name]."""
+    times.setdefault(name, 0.0)
+    clock = _time.perf_counter
+
+    def run(k, t):
+        t0 = clock()
+        out = phase(k, t)
+        times[name] += clock() - t0
+        return out
+
+    return run
 
 
 class _Loop:
