@@ -31,6 +31,8 @@ class Divergence(enum.IntEnum):
     The state checks, in the order the plant step tests them (the first violated one is
     reported): NON_FINITE, SPEED, RATE, POSITION, PITCH. COMMAND is the loop's check of
     the controller's output before saturation (which would otherwise hide an overflow).
+    The values are compiled into the plant kernel, whose numba cache is invalidated only by a
+    change of vehicle/kernel.py: renumbering a member needs that cache cleared.
     """
 
     NON_FINITE = 1  # η or ν has a NaN or ±inf component
