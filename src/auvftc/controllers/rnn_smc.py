@@ -63,6 +63,7 @@ uses Fossen's relative-motion model (`auvftc.vehicle.model`).
 
 from __future__ import annotations
 
+from types import SimpleNamespace
 from typing import Literal
 
 import numpy as np
@@ -74,7 +75,9 @@ from ..rotations import wrap_angle
 from ..vehicle.model import VehicleModel
 from .base import body_force_from_inertial, gain, tracking_errors
 from .rnn import RecurrentNetwork, check_rate, gradient_weight_laws, taylor_weight_laws, robust_gain_rate, robust_gain_rate_fractional
-from .sliding import ConstantExponential, IntegralSurface, PowerRate, Saturation, equivalent_acceleration
+from . import rnn_smc_kernel as _kern
+from .rnn import RNNWeights
+from .sliding import ConstantExponential, IntegralSurface, PowerRate, Saturation, Sign, equivalent_acceleration
 
 __all__ = ["RNNModelInversionSMC", "RNNIntegralSMC"]
 
@@ -280,10 +283,28 @@ class _RNNSMC:
         self.h_hat = np.zeros(batch + (self.vehicle.n,))
         self._lumped = None
         self._diag = {}
+        self._diag_kernel = False
+        self._kernel = self._kernel_plan(batch)
 
     def step(self, t, feedback, ref) -> np.ndarray:
-        v = self.vehicle
+        """u (..., m) for this control period; the compiled kernel when it covers the inputs, else the reference."""
         ref_R = self._ref(t, ref)
+        if self._kernel is not None:
+            u = self._step_kernel(feedback, ref_R)
+            if u is not None:
+                return u
+        return self._step_reference(t, feedback, ref, ref_R)
+
+    def _step_reference(self, t, feedback, ref, ref_R: RefSample | None = None) -> np.ndarray:
+        """The NumPy implementation of `step` (the reference of the compiled kernel).
+
+        ``ref_R`` is the reference-model sample of this period when the caller has already
+        advanced the reference model (`step`); None advances it here.
+        """
+        v = self.vehicle
+        self._diag_kernel = False
+        if ref_R is None:
+            ref_R = self._ref(t, ref)
         e, e_dot = tracking_errors(v, feedback, ref_R)
         self.surface.advance(e, self.dt)  # ∫e += e dt before s (000 recipe §10 step 5)
         terms = self.surface.terms(e, e_dot)
@@ -331,6 +352,124 @@ class _RNNSMC:
         }
         return u
 
+    # ------------------------------------------------------------------ compiled path
+    def _kernel_modes(self):  # pragma: no cover - per class
+        """(robust mode, ĥ-rate mode, rate gain, φ, K) of `rnn_smc_kernel.MODE` for this controller."""
+        raise NotImplementedError
+
+    def _kernel_plan(self, batch: tuple[int, ...]):
+        """Configuration, parameters broadcast to (B, ·), outputs and workspaces of `rnn_smc_step`; None if not covered."""
+        v, net = self.vehicle, self.network
+        n, n_in, n_h, n_out = v.n, net.n_in, net.n_hidden, net.n_out
+        r = self.reaching
+        if isinstance(r, ConstantExponential) and isinstance(r.switching, Sign):
+            reaching, rk1, rk2, ralpha = 0, r.k_s, r.k_sw, 0.0
+        elif isinstance(r, PowerRate):
+            reaching, rk1, rk2, ralpha = 1, r.k1, r.k2, r.alpha
+        else:
+            return None
+        if max(n_out * n_h, n_h * n_in, n_h * n_h, n_h * n_out) > 128 or np.ndim(v._mass_sym) != 2:
+            return None  # (the kernel's pairwise sum of the norms covers up to 128 terms)
+        B = int(np.prod(batch, dtype=int))
+        m = v.m
+
+        def rows(a, width):
+            return np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), batch + (width,))).reshape(B, width)
+
+        robust, h_mode, lam_h, phi, K = self._kernel_modes()
+        bound = 0 if self.h_bound is None else (1 if isinstance(self._h_interval()[1], float) else 2)  # [−h̄, 0] or [−h̄, h̄]
+        mode = np.zeros(6, dtype=np.int64)
+        mode[:] = (1 if self._law == "taylor" else 0, robust, h_mode, reaching,
+                   ("none", "robust", "all").index(self.freeze_under_saturation), bound)
+        ang = v.angle_index
+        dofs = v.dofs_index.astype(np.int64)
+        plan = []
+        if self.nn_input == "pose_velocity":
+            plan += [(_kern.X_POSE, dofs[i]) for i in np.setdiff1d(np.arange(n), ang)]
+        if self.angle_input == "sin_cos":
+            plan += [(_kern.X_SIN, dofs[i]) for i in ang] + [(_kern.X_COS, dofs[i]) for i in ang]
+        else:
+            plan += [(_kern.X_ANGLE, dofs[i]) for i in ang]
+        plan += [(_kern.X_VELOCITY, dofs[i]) for i in range(n)]
+        is_angle = np.zeros(n, dtype=np.bool_)
+        is_angle[ang] = True
+        active6 = np.zeros(6, dtype=np.bool_)
+        active6[dofs] = True
+        P = np.asarray(self.allocate.matrix, dtype=float)
+        layout = _kern.diag_layout(n, n_out)
+        k = SimpleNamespace(
+            batch=batch, B=B, owners=(None,) * 5, layout=layout, width=3 * n + n_out + 5,
+            config=(dofs, is_angle, active6, np.array([p[0] for p in plan], dtype=np.int64),
+                    np.array([p[1] for p in plan], dtype=np.int64), mode, self.dt, float(getattr(self, "h_exponent", 1.0))),
+            params=(rows(self.surface.K_p, n), rows(self.surface.K_i, n), rows(self.surface.K_d, n), rows(rk1, n),
+                    rows(rk2, n), rows(ralpha, n),
+                    np.concatenate([rows(np.asarray(self.rates[name], dtype=float)[..., None], 1) for name in self._rate_names], axis=1),
+                    rows(lam_h, n), rows(phi, n), rows(K, n), rows(self.h_leakage, n),
+                    rows(0.0 if self.h_bound is None else self.h_bound, n), np.ascontiguousarray(v._mass_sym, dtype=float),
+                    np.ascontiguousarray(np.broadcast_to(P, batch + P.shape[-2:])).reshape(B, m, n),
+                    rows(v.thrusters.u_min, m), rows(v.thrusters.u_max, m)),
+            inputs=tuple(np.zeros((B, 6)) for _ in range(5)),
+            u=np.zeros((B, m)), u_sat=np.zeros((B, m)), diag=np.zeros((B, 3 * n + n_out + 5)),
+            work=(np.zeros(n), np.zeros(n), np.zeros(n_in), np.zeros(n_h), np.zeros(n_h), np.zeros(n_h), np.zeros(n_h),
+                  np.zeros(n), np.zeros((6, 6)), np.zeros((3, 3)), np.zeros((6, 6)), np.zeros((6, 6)), np.zeros((n, n)),
+                  np.zeros(n), np.zeros((1, 6)), np.zeros((1, 6)), np.zeros((1, 6))),
+        )
+        k.input_views = tuple(a.reshape(batch + (6,)) for a in k.inputs)
+        k.u_view, k.u_sat_view = k.u.reshape(batch + (m,)), k.u_sat.reshape(batch + (m,))
+        k.diag_view = k.diag.reshape(batch + (k.width,))
+        feed = layout["F_hat"] if self.observer_feed == "full" else layout["F_hat_network"]
+        k.lumped_view = k.diag_view[..., feed]
+        return k
+
+    def _bind_states(self) -> bool:
+        """Make every state a contiguous full-batch array (kept by the reference objects) and take (B, ·) views of it."""
+        k, net = self._kernel, self.network
+        batch, B = k.batch, k.B
+
+        try:
+            np.broadcast_shapes(*(np.shape(a)[:-1] for a in (self.surface.integral, net.Q_prev, net.y_prev, self.h_hat)),
+                                *(np.shape(w)[:-2] for w in net.weights), batch)
+        except ValueError:
+            return False
+        if any(np.ndim(a) - 1 > len(batch) for a in (self.surface.integral, net.Q_prev, net.y_prev, self.h_hat)):
+            return False  # states of a larger batch (a reference step broadcast them): the reference keeps them
+        self.surface.integral = np.array(np.broadcast_to(self.surface.integral, batch + (self.vehicle.n,)))
+        net.weights = RNNWeights(*(np.array(np.broadcast_to(w, batch + w.shape[-2:])) for w in net.weights))
+        net.Q_prev = np.array(np.broadcast_to(net.Q_prev, batch + (net.n_hidden,)))
+        net.y_prev = np.array(np.broadcast_to(net.y_prev, batch + (net.n_out,)))
+        self.h_hat = np.array(np.broadcast_to(self.h_hat, batch + (self.vehicle.n,)))
+        w = net.weights
+        k.states = (self.surface.integral.reshape(B, -1), w.W.reshape((B,) + w.W.shape[-2:]),
+                    w.alpha.reshape((B,) + w.alpha.shape[-2:]), w.beta.reshape((B,) + w.beta.shape[-2:]),
+                    w.gamma.reshape((B,) + w.gamma.shape[-2:]), net.Q_prev.reshape(B, -1), net.y_prev.reshape(B, -1),
+                    self.h_hat.reshape(B, -1))
+        k.owners = (self.surface.integral, net.weights, net.Q_prev, net.y_prev, self.h_hat)
+        return True
+
+    def _step_kernel(self, feedback, ref_R: RefSample) -> np.ndarray | None:
+        """`step` by `rnn_smc_kernel.rnn_smc_step`; None (nothing changed) when an input does not fit the batch."""
+        k = self._kernel
+        ve, vd, vr, vrd, vrdd = k.input_views
+        try:
+            ve[...] = feedback.eta
+            vd[...] = feedback.eta_dot
+            vr[...] = ref_R.eta
+            vrd[...] = ref_R.eta_dot
+            vrdd[...] = ref_R.eta_ddot
+        except ValueError:
+            return None
+        net = self.network
+        if not (k.owners[0] is self.surface.integral and k.owners[1] is net.weights and k.owners[2] is net.Q_prev
+                and k.owners[3] is net.y_prev and k.owners[4] is self.h_hat):
+            if not self._bind_states():  # after reset, a reference step, or a state set from outside
+                return None
+        _kern.rnn_smc_step(*k.inputs, *k.config, *k.params, *k.states, k.u, k.u_sat, k.diag, *k.work)
+        self._ref.record(feedback.eta, k.u_view, k.u_sat_view)
+        self._lumped = k.lumped_view
+        self._diag = {"eta_R": self.vehicle.select(ref_R.eta), "delta_R": np.array(self._ref.delta)}
+        self._diag_kernel = True
+        return np.array(k.u_view)
+
     @property
     def lumped_estimate(self) -> np.ndarray | None:
         """F̂ (..., n) of the last step, in η̈ = F + G sat(u) (000 eq. 3); None before the first step.
@@ -341,7 +480,14 @@ class _RNNSMC:
 
     @property
     def diagnostics(self) -> dict[str, np.ndarray]:
-        return self._diag
+        if not self._diag_kernel:
+            return self._diag
+        c = np.array(self._kernel.diag_view)  # one copy: the kernel overwrites its buffer next period
+        L = self._kernel.layout
+        out = {name: c[..., L[name]] for name in ("s", "h_hat", "F_hat", "F_hat_network")}
+        out.update(self._diag)
+        out.update((name, c[..., L[name]]) for name in ("saturated", "norm_W", "norm_alpha", "norm_beta", "norm_gamma"))
+        return out
 
 
 class RNNModelInversionSMC(_RNNSMC):
@@ -424,6 +570,10 @@ class RNNModelInversionSMC(_RNNSMC):
 
     def _h_interval(self):
         return (-self.h_bound, 0.0) if self.robust_reading == "b" else (-self.h_bound, self.h_bound)
+
+    def _kernel_modes(self):
+        b = self.robust_reading == "b"
+        return (0 if b else 1), (1 if b else 2), self.lambda_h, 0.0, 0.0
 
 
 class RNNIntegralSMC(_RNNSMC):
@@ -527,3 +677,8 @@ class RNNIntegralSMC(_RNNSMC):
         if self.robust == "known_bound":
             return None
         return robust_gain_rate_fractional(s_paper, self.Gamma_h, self.h_exponent, self.phi)
+
+    def _kernel_modes(self):
+        if self.robust == "known_bound":
+            return 2, 0, 0.0, self.phi, self.K
+        return 0, 3, self.Gamma_h, self.phi, 0.0

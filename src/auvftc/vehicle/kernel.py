@@ -289,6 +289,31 @@ def _sandwich(A, Jinv, Y, out):
             out[i, j] = acc
 
 
+@nb.njit(cache=True, inline="always")
+def _inverse_jacobian(cf, sf, ct, st, cp, sp, R, Jinv):
+    """R (Fossen eq. 2.18) and the 3×3 blocks of J⁻¹ = blockdiag(Rᵀ, T⁻¹) (eq. 2.42); off-block entries untouched."""
+    R[0, 0], R[0, 1], R[0, 2] = cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st
+    R[1, 0], R[1, 1], R[1, 2] = sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf
+    R[2, 0], R[2, 1], R[2, 2] = -st, ct * sf, ct * cf
+    for i in range(3):
+        for j in range(3):
+            Jinv[i, j] = R[j, i]
+    Jinv[3, 3], Jinv[3, 4], Jinv[3, 5] = 1.0, 0.0, -st
+    Jinv[4, 3], Jinv[4, 4], Jinv[4, 5] = 0.0, cf, ct * sf
+    Jinv[5, 3], Jinv[5, 4], Jinv[5, 5] = 0.0, -sf, ct * cf
+
+
+@nb.njit(cache=True, inline="always")
+def inertial_mass(phi, theta, psi, M, R, Jinv, Y, out):
+    """M_η = J⁻ᵀ M J⁻¹ (6×6) at the Euler angles (φ, θ, ψ), as `inertial_matrices` forms it.
+
+    For kernels that need only the inertia: R, Y (3×3, 6×6) are workspaces and Jinv (6×6)
+    must be zero outside its two 3×3 diagonal blocks (allocate it with np.zeros once).
+    """
+    _inverse_jacobian(np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta), np.cos(psi), np.sin(psi), R, Jinv)
+    _sandwich(M, Jinv, Y, out)
+
+
 @nb.njit(cache=True)
 def inertial_matrices(eta, eta_dot, M, D_L, D_Q, W, Bf, rg, rb, M_eta, C_eta, D_eta, g_eta):
     """Batched inertial-frame model (compiled twin of `VehicleModel.inertial`).
@@ -314,16 +339,7 @@ def inertial_matrices(eta, eta_dot, M, D_L, D_Q, W, Bf, rg, rb, M_eta, C_eta, D_
         ct, st = np.cos(theta), np.sin(theta)
         cp, sp = np.cos(psi), np.sin(psi)
         tt = st / ct
-        # R and T⁻¹ (Fossen eqs. 2.18, 2.42); J⁻¹ = blockdiag(Rᵀ, T⁻¹)
-        R[0, 0], R[0, 1], R[0, 2] = cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st
-        R[1, 0], R[1, 1], R[1, 2] = sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf
-        R[2, 0], R[2, 1], R[2, 2] = -st, ct * sf, ct * cf
-        for i in range(3):
-            for j in range(3):
-                Jinv[i, j] = R[j, i]
-        Jinv[3, 3], Jinv[3, 4], Jinv[3, 5] = 1.0, 0.0, -st
-        Jinv[4, 3], Jinv[4, 4], Jinv[4, 5] = 0.0, cf, ct * sf
-        Jinv[5, 3], Jinv[5, 4], Jinv[5, 5] = 0.0, -sf, ct * cf
+        _inverse_jacobian(cf, sf, ct, st, cp, sp, R, Jinv)
         for i in range(6):
             acc = 0.0
             for j in range(6):

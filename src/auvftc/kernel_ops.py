@@ -1,0 +1,89 @@
+"""Scalar building blocks of the compiled component kernels, in NumPy's order of operations.
+
+The controllers and observers keep a NumPy implementation as their reference and run a
+numba kernel on the hot path; the kernels are tested to reproduce the reference bit for bit
+(or to a stated round-off). These inline helpers are what makes that possible:
+
+* `dot` — the inner product of ``np.einsum("...ij,...j->...i", A, x)`` for a contiguous row
+  of A: NumPy's einsum accumulates contiguous products in two interleaved lanes (its 128-bit
+  SIMD baseline), lane 0 taking the even and lane 1 the odd positions, with blocks of eight
+  added in reverse pair order, and returns 0 + (lane 0 + lane 1). A plain sequential sum
+  differs from it in the last bit in most rows.
+* `dot_seq` — the sequential sum (((0 + a₀b₀) + a₁b₁) + …) that einsum uses when the summed
+  axis is not contiguous (e.g. ``np.swapaxes(W, -1, -2)`` times a vector).
+* `sign` — ``np.sign``: sign(±0) = +0, NaN stays NaN.
+* `sig` — ``np.abs(x) ** a * np.sign(x)`` (`controllers.sliding.switching.sig`).
+* `clip` — ``np.minimum(np.maximum(x, lo), hi)`` with NaN propagated.
+* `wrap_angle` — `rotations.wrap_angle` for one float (the filters' scalar twin).
+
+`tests/test_kernel_ops.py` checks each against the NumPy expression it replaces.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from .filters import _wrap_scalar as wrap_angle
+
+__all__ = ["dot", "dot_seq", "sign", "sig", "clip", "wrap_angle"]
+
+
+@nb.njit(cache=True, inline="always")
+def dot(a, b, n):
+    """Σ aᵢbᵢ (i < n) as ``np.einsum`` sums a contiguous axis (module docstring)."""
+    l0 = 0.0
+    l1 = 0.0
+    i = 0
+    while i + 8 <= n:
+        for k in (6, 4, 2, 0):
+            l0 = a[i + k] * b[i + k] + l0
+            l1 = a[i + k + 1] * b[i + k + 1] + l1
+        i += 8
+    while i < n:
+        l0 = a[i] * b[i] + l0
+        if i + 1 < n:
+            l1 = a[i + 1] * b[i + 1] + l1
+        else:
+            l1 = l1 + 0.0
+        i += 2
+    return 0.0 + (l0 + l1)
+
+
+@nb.njit(cache=True, inline="always")
+def dot_seq(a, b, n):
+    """Σ aᵢbᵢ (i < n) summed in order from 0 (einsum over a strided axis)."""
+    acc = 0.0
+    for i in range(n):
+        acc = acc + a[i] * b[i]
+    return acc
+
+
+@nb.njit(cache=True, inline="always")
+def sign(x):
+    """np.sign for one float."""
+    if x > 0.0:
+        return 1.0
+    if x < 0.0:
+        return -1.0
+    if x == 0.0:
+        return 0.0
+    return x
+
+
+@nb.njit(cache=True, inline="always")
+def sig(x, a):
+    """sig^a(x) = |x|^a sign(x), as ``np.abs(x) ** a * np.sign(x)``."""
+    return abs(x) ** a * sign(x)
+
+
+@nb.njit(cache=True, inline="always")
+def clip(x, lo, hi):
+    """np.minimum(np.maximum(x, lo), hi) for one float (NaN anywhere gives NaN)."""
+    if x != x or lo != lo:
+        y = x + lo
+    else:
+        y = x if x >= lo else lo
+    if y != y or hi != hi:
+        return y + hi
+    return y if y <= hi else hi
