@@ -9,10 +9,16 @@ numba kernel on the hot path; the kernels are tested to reproduce the reference 
   SIMD baseline), lane 0 taking the even and lane 1 the odd positions, with blocks of eight
   added in reverse pair order, and returns 0 + (lane 0 + lane 1). A plain sequential sum
   differs from it in the last bit in most rows.
+* `fma`, `dot_fma` — x·y + z rounded once, and the sum ((a₀b₀ + 0) + a₁b₁ …) with one fused
+  multiply–add per term in index order: how the BLAS behind ``np.matmul`` (OpenBLAS on
+  x86-64 with FMA) forms each entry of a small matrix product.
 * `dot_seq` — the sequential sum (((0 + a₀b₀) + a₁b₁) + …) that einsum uses when the summed
   axis is not contiguous (e.g. ``np.swapaxes(W, -1, -2)`` times a vector).
 * `sign` — ``np.sign``: sign(±0) = +0, NaN stays NaN.
-* `sig` — ``np.abs(x) ** a * np.sign(x)`` (`controllers.sliding.switching.sig`).
+* `power` — ``x ** a``: with an array exponent NumPy calls pow; with a scalar one (a Python
+  float, a NumPy scalar or a 0-d array) it takes its fast paths a = 2 → x·x, ½ → √x,
+  −1 → 1/x, which differ from pow in the last bit (``scalar`` selects the semantics).
+* `sig` — ``np.abs(x) ** a * np.sign(x)`` (`controllers.sliding.switching.sig`), with `power`.
 * `clip` — ``np.minimum(np.maximum(x, lo), hi)`` with NaN propagated.
 * `wrap_angle` — `rotations.wrap_angle` for one float (the filters' scalar twin).
 
@@ -23,10 +29,13 @@ from __future__ import annotations
 
 import numba as nb
 import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.extending import intrinsic
 
 from .filters import _wrap_scalar as wrap_angle
 
-__all__ = ["dot", "dot_seq", "sign", "sig", "clip", "wrap_angle"]
+__all__ = ["dot", "dot_seq", "dot_fma", "fma", "sign", "power", "sig", "clip", "wrap_angle"]
 
 
 @nb.njit(cache=True, inline="always")
@@ -48,6 +57,28 @@ def dot(a, b, n):
             l1 = l1 + 0.0
         i += 2
     return 0.0 + (l0 + l1)
+
+
+@intrinsic
+def fma(typingctx, x, y, z):
+    """x·y + z with a single rounding (LLVM's llvm.fma: the FMA instruction, or libm's fma)."""
+    sig_ = types.float64(types.float64, types.float64, types.float64)
+
+    def codegen(context, builder, signature, args):
+        d = ir.DoubleType()
+        fn = builder.module.declare_intrinsic("llvm.fma", [d], ir.FunctionType(d, [d, d, d]))
+        return builder.call(fn, args)
+
+    return sig_, codegen
+
+
+@nb.njit(cache=True, inline="always")
+def dot_fma(a, b, n):
+    """Σ aᵢbᵢ (i < n), one fused multiply–add per term from i = 0 (an entry of ``np.matmul``)."""
+    acc = 0.0
+    for i in range(n):
+        acc = fma(a[i], b[i], acc)
+    return acc
 
 
 @nb.njit(cache=True, inline="always")
@@ -72,9 +103,22 @@ def sign(x):
 
 
 @nb.njit(cache=True, inline="always")
-def sig(x, a):
-    """sig^a(x) = |x|^a sign(x), as ``np.abs(x) ** a * np.sign(x)``."""
-    return abs(x) ** a * sign(x)
+def power(x, a, scalar):
+    """x ** a as NumPy evaluates it for an array x and a scalar (``scalar``) or array exponent a."""
+    if scalar:
+        if a == 2.0:
+            return x * x
+        if a == 0.5:
+            return np.sqrt(x)
+        if a == -1.0:
+            return 1.0 / x
+    return x**a
+
+
+@nb.njit(cache=True, inline="always")
+def sig(x, a, scalar):
+    """sig^a(x) = |x|^a sign(x), as ``np.abs(x) ** a * np.sign(x)`` (`power` semantics)."""
+    return power(abs(x), a, scalar) * sign(x)
 
 
 @nb.njit(cache=True, inline="always")

@@ -94,6 +94,8 @@ CASES = {
     "001_known_bound": lambda v: RNNIntegralSMC(v, DT, robust="known_bound", phi=0.05),
     "001_linear_reaching_bound_leak": lambda v: RNNIntegralSMC(v, DT, reaching_exponent=1.0, h_bound=0.5, h_leakage=0.3,
                                                               Gamma_h=1e3, phi=0.001, freeze_under_saturation="robust"),
+    "001_fast_power_paths": lambda v: RNNIntegralSMC(v, DT, reaching_exponent=0.5, h_exponent=2.0, phi=0.001,
+                                                    freeze_under_saturation="all"),
     "000_b": lambda v: RNNModelInversionSMC(v, DT, h_bound=1.0),
     "000_a_sin_cos_pose": lambda v: RNNModelInversionSMC(v, DT, robust_reading="a", h_bound=0.2, nn_input="pose_velocity",
                                                          angle_input="sin_cos", saturation_aware=False, observer_feed="network"),

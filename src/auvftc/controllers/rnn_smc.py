@@ -400,7 +400,8 @@ class _RNNSMC:
         k = SimpleNamespace(
             batch=batch, B=B, owners=(None,) * 5, layout=layout, width=3 * n + n_out + 5,
             config=(dofs, is_angle, active6, np.array([p[0] for p in plan], dtype=np.int64),
-                    np.array([p[1] for p in plan], dtype=np.int64), mode, self.dt, float(getattr(self, "h_exponent", 1.0))),
+                    np.array([p[1] for p in plan], dtype=np.int64), mode, self.dt, float(getattr(self, "h_exponent", 1.0)),
+                    np.ndim(ralpha) == 0),  # a 0-d exponent takes NumPy's scalar-power paths (kernel_ops.power)
             params=(rows(self.surface.K_p, n), rows(self.surface.K_i, n), rows(self.surface.K_d, n), rows(rk1, n),
                     rows(rk2, n), rows(ralpha, n),
                     np.concatenate([rows(np.asarray(self.rates[name], dtype=float)[..., None], 1) for name in self._rate_names], axis=1),

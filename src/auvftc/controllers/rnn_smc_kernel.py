@@ -25,7 +25,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from ..kernel_ops import clip, dot, dot_seq, sig, sign, wrap_angle
+from ..kernel_ops import clip, dot, power, sig, sign, wrap_angle
 from ..rotations import _j_apply
 from ..vehicle.kernel import inertial_mass
 
@@ -89,7 +89,7 @@ def _pairwise_sumsq(A, r, c):
 @nb.njit(cache=True)
 def rnn_smc_step(
     eta, eta_dot, r_eta, r_eta_dot, r_eta_ddot,  # (B, 6) inputs
-    dofs, is_angle, active6, x_kind, x_dof, mode, dt, h_exp,  # configuration
+    dofs, is_angle, active6, x_kind, x_dof, mode, dt, h_exp, scalar_alpha,  # configuration
     Kp, Ki, Kd, rk1, rk2, ralpha, rates, lam_h, phi, K, h_leak, h_bound, Msym, P, u_min, u_max,  # parameters
     integral, W, alpha, beta, gamma, Q_prev, y_prev, h_hat,  # states (in place)
     u, u_sat, diag,  # outputs
@@ -150,7 +150,7 @@ def rnn_smc_step(
             if reaching == 0:
                 sdot = -rk1[b, i] * si - rk2[b, i] * sign(si)
             else:
-                sdot = -rk1[b, i] * sig(si, ralpha[b, i]) - rk2[b, i] * si
+                sdot = -rk1[b, i] * sig(si, ralpha[b, i], scalar_alpha) - rk2[b, i] * si
             drift = Kp[b, i] * ed[i] + Ki[b, i] * e[i]
             acc6[i] = (r_eta_ddot[b, dofs[i]] + (sdot - drift) / Kd[b, i]) - F_hat[b, i]
         # model inversion: τ_η = M̂_η η̈*, τ = J_sᵀ τ_η, u = P τ, sat(u)
@@ -217,7 +217,7 @@ def rnn_smc_step(
                 hr = -lam_h[b, i] * sp
             else:
                 a_ = abs(sp)
-                hr = -lam_h[b, i] * a_**h_exp if a_ > phi[b, i] else 0.0
+                hr = -lam_h[b, i] * power(a_, h_exp, True) if a_ > phi[b, i] else 0.0
             hr = hr - h_leak[b, i] * h0
             if freeze != 0 and sat:
                 hr = 0.0

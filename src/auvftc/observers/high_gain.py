@@ -18,12 +18,14 @@ Fossen's relative-motion model (`auvftc.vehicle.model`).
 
 from __future__ import annotations
 
+from types import SimpleNamespace
 from typing import Literal
 
 import numpy as np
 
 from ..rotations import wrap_angle
 from ..vehicle.model import VehicleModel
+from . import kernels as _kern
 from .base import Estimate, input_gain, nominal_acceleration
 
 __all__ = ["HighGainObserver"]
@@ -167,14 +169,94 @@ class _PoseVelocityObserver:
         self._t = float(t0)
         _, _, diag = self._injection(self._err)
         self._diag = {k: np.zeros_like(v) for k, v in diag.items()}
+        self._diag_kernel = False
+        self._kernel = self._kernel_plan(batch)
 
     def update(self, t: float, y: np.ndarray, u: np.ndarray, lumped: np.ndarray | None = None) -> Estimate:
         """Advance from the previous call to t (h = t − t_last; h = 0 does not advance) and return the estimate at t.
 
         `lumped` (..., n), when given, is the controller's estimate F̂ of the drift (the
         recurrent network of seeds 000/001): the model term becomes F̂ + Ĝ sat(u), as
-        001 eqs. 48–50 prescribe, instead of the `drift` setting.
+        001 eqs. 48–50 prescribe, instead of the `drift` setting. A compiled kernel
+        (`observers.kernels.pose_velocity_update`) takes the step when it covers the inputs
+        (h > 0 with F̂ given, diagonal gains); otherwise, and as the reference, `_update_reference`.
         """
+        if self._kernel is not None and lumped is not None and self._t is not None:
+            h = float(t) - self._t
+            if h > 0:
+                est = self._update_kernel(float(t), h, y, u, lumped)
+                if est is not None:
+                    return est
+        return self._update_reference(t, y, u, lumped)
+
+    _kernel = None
+    _diag_kernel = False
+
+    def _kernel_gains(self):
+        """(kind, a, K₁, K₂, T₂, b, c) diagonals for `kernels.pose_velocity_update`, or None (not covered)."""
+        return None
+
+    def _kernel_plan(self, batch):
+        """Parameters broadcast to (B, n), input/output buffers and workspaces of the compiled update."""
+        gains = self._kernel_gains()
+        if gains is None:
+            return None
+        v = self.vehicle
+        n, m = v.n, v.m
+        B = int(np.prod(batch, dtype=int))
+
+        def rows(a):
+            return np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), batch + (n,))).reshape(B, n)
+
+        kind, a, *diagonals = gains
+        is_angle = np.zeros(n, dtype=np.bool_)
+        is_angle[self._ang] = True
+        active6 = np.zeros(6, dtype=np.bool_)
+        active6[v.dofs_index] = True
+        k = SimpleNamespace(
+            batch=batch, owners=(None,) * 4,
+            inputs=(np.zeros((B, 6)), np.zeros((B, m)), np.zeros((B, n))),
+            config=(v.dofs_index.astype(np.int64), is_angle, active6, np.ascontiguousarray(v._minv_b, dtype=float), kind, a),
+            params=tuple(rows(g) for g in diagonals),
+            outputs=(np.zeros((B, 6)), np.zeros((B, 6)), np.zeros((B, n)), np.zeros((B, n))),
+            work=(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((1, 6)), np.zeros((6, 6)), np.zeros((n, m))),
+        )
+        k.input_views = (k.inputs[0].reshape(batch + (6,)), k.inputs[1].reshape(batch + (m,)), k.inputs[2].reshape(batch + (n,)))
+        k.output_views = tuple(o.reshape(batch + o.shape[1:]) for o in k.outputs)
+        k.diag_names = tuple(self._diag)
+        return k
+
+    def _update_kernel(self, t: float, h: float, y, u, lumped) -> Estimate | None:
+        """`update` by `kernels.pose_velocity_update`; None (nothing changed) when an input does not fit the batch."""
+        k = self._kernel
+        vy, vu, vl = k.input_views
+        try:
+            vy[...] = y
+            vu[...] = u
+            vl[...] = lumped
+        except (ValueError, TypeError):
+            return None
+        o = k.owners
+        if not (o[0] is self._y and o[1] is self._eta and o[2] is self._eta_dot and o[3] is self._err):
+            batch, B, n = k.batch, k.inputs[0].shape[0], self.vehicle.n
+            try:  # contiguous full-batch states (after reset, a reference step, or a state set from outside)
+                states = [np.array(np.broadcast_to(a, batch + (n,)), dtype=float) for a in (self._y, self._eta, self._eta_dot, self._err)]
+            except ValueError:
+                return None
+            self._y, self._eta, self._eta_dot, self._err = states
+            k.owners = tuple(states)
+            k.states = tuple(a.reshape(B, n) for a in states)
+        _kern.pose_velocity_update(k.inputs[0], k.states[0], k.inputs[1], k.inputs[2], h, *k.config, *k.params,
+                                   k.states[1], k.states[2], k.states[3], *k.outputs, *k.work)
+        self._t = t
+        eta6, eta_dot6, d1, d2 = k.output_views
+        self._diag = dict(zip(k.diag_names, (d1, d2)))
+        self._diag_kernel = True
+        return Estimate(np.array(eta6), np.array(eta_dot6), None, np.array(self._err))
+
+    def _update_reference(self, t: float, y: np.ndarray, u: np.ndarray, lumped: np.ndarray | None = None) -> Estimate:
+        """The NumPy implementation of `update` (the reference of the compiled kernel)."""
+        self._diag_kernel = False
         if self._t is None:
             raise RuntimeError("update() called before reset()")
         t = float(t)
@@ -216,6 +298,8 @@ class _PoseVelocityObserver:
 
     @property
     def diagnostics(self) -> dict[str, np.ndarray]:
+        if self._diag_kernel:  # copies: the kernel overwrites its buffers next period
+            return {k: np.array(v) for k, v in self._diag.items()}
         return dict(self._diag)
 
 
@@ -302,6 +386,12 @@ class HighGainObserver(_PoseVelocityObserver):
         k1 = _mv(self._K1, delta)
         k2 = _mv(self._K2, delta)
         return k1, k2, {"injection_1": -k1, "injection_2": -k2}
+
+    def _kernel_gains(self):
+        if not (_is_diagonal(self._K1) and _is_diagonal(self._K2)):
+            return None
+        d = lambda A: np.diagonal(A, axis1=-2, axis2=-1)  # noqa: E731
+        return 0, 1.0, d(self._K1), d(self._K2), 0.0, 0.0, 0.0
 
     def __repr__(self) -> str:
         return f"HighGainObserver(vehicle={self.vehicle.name!r}, dt={self.dt}, eps_h={self.eps_h}, drift={self.drift!r})"

@@ -73,6 +73,7 @@ Only the true plant uses Fossen's relative-motion model (`auvftc.vehicle.model`)
 
 from __future__ import annotations
 
+from types import SimpleNamespace
 from typing import Literal
 
 import numpy as np
@@ -80,6 +81,7 @@ import numpy as np
 from ..rotations import wrap_angle
 from ..vehicle.model import VehicleModel
 from ..controllers.sliding.switching import sig
+from . import kernels as _kern
 from .base import Estimate, input_gain, nominal_acceleration
 from .lmi import check_lmi, solve_observer_lmi
 
@@ -213,13 +215,32 @@ class _PositionObserverBase:
         self._t_last = float(t0)
         self._diag = {}
         self._reset_extra(batch)
+        self._kernel = self._kernel_plan(batch)
 
     def update(self, t: float, y: np.ndarray, u: np.ndarray, lumped: np.ndarray | None = None) -> Estimate:
         """Advance one Euler step over h = t − t_last (none if h = 0) and return the estimate at t.
 
         y (..., 6) measured pose at t; u (..., m) the saturated command held over the elapsed
         period; lumped (..., n) the controller's F̂ over that period (None: nominal drift).
+        A compiled kernel takes the step when the class has one and it covers the inputs
+        (h > 0 with the controller's F̂); otherwise, and as the reference, `_update_reference`.
         """
+        if self._kernel is not None and lumped is not None and self._t_last is not None:
+            h = float(t) - self._t_last
+            if h > 0:
+                est = self._update_kernel(float(t), h, y, u, lumped)
+                if est is not None:
+                    return est
+        return self._update_reference(t, y, u, lumped)
+
+    _kernel = None
+
+    def _kernel_plan(self, batch):
+        """Arrays of the compiled update (None: the class has none)."""
+        return None
+
+    def _update_reference(self, t: float, y: np.ndarray, u: np.ndarray, lumped: np.ndarray | None = None) -> Estimate:
+        """The NumPy implementation of `update` (the reference of the compiled kernel)."""
         if self._t_last is None:
             raise RuntimeError("update() before reset()")
         y = np.asarray(y, dtype=float)
@@ -489,3 +510,59 @@ class AdaptiveSlidingModeObserver(_PositionObserverBase):
         rate_vel = model - (self.L2 + self.T2 * self.L1) * d1 - v2 - self.T2 * v1
         self._diag.update(varpi_hat=self._varpi, v1=v1, v2=v2)
         return rate_pos, rate_vel
+
+    # ------------------------------------------------------------------ compiled path
+    def _kernel_plan(self, batch):
+        """Parameters broadcast to (B, ·), input/output buffers and workspaces of `kernels.asmo_update`."""
+        v = self.vehicle
+        n, m = v.n, v.m
+        B = int(np.prod(batch, dtype=int))
+
+        def rows(a, shape=(n,)):
+            return np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), batch + shape)).reshape((B,) + shape)
+
+        is_angle = np.zeros(n, dtype=np.bool_)
+        is_angle[v.angle_index] = True
+        active6 = np.zeros(6, dtype=np.bool_)
+        active6[v.dofs_index] = True
+        k = SimpleNamespace(
+            batch=batch, owners=(None,) * 4,
+            inputs=(np.zeros((B, 6)), np.zeros((B, m)), np.zeros((B, n))),
+            config=(v.dofs_index.astype(np.int64), is_angle, active6, np.ascontiguousarray(v._minv_b, dtype=float),
+                    bool(np.any(np.asarray(self.adaptation_deadzone) > 0)), self.vartheta, self._a2),
+            params=(rows(self._K1, (n, n)), rows(self.T2), rows(self.L1), rows(self.L2), rows(self.rho2),
+                    rows(self.kappa_alpha), rows(self.alpha_varpi), rows(self.delta), rows(self.adaptation_deadzone)),
+            outputs=(np.zeros((B, n)), np.zeros((B, 6)), np.zeros((B, 6)), np.zeros((B, n)), np.zeros((B, n))),
+            work=(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((6, 6)), np.zeros((n, m))),
+        )
+        k.input_views = (k.inputs[0].reshape(batch + (6,)), k.inputs[1].reshape(batch + (m,)), k.inputs[2].reshape(batch + (n,)))
+        k.output_views = tuple(o.reshape(batch + o.shape[1:]) for o in k.outputs)
+        return k
+
+    def _update_kernel(self, t: float, h: float, y, u, lumped) -> Estimate | None:
+        """`update` by `kernels.asmo_update`; None (nothing changed) when an input does not fit the state's batch."""
+        k = self._kernel
+        vy, vu, vl = k.input_views
+        try:
+            vy[...] = y
+            vu[...] = u
+            vl[...] = lumped
+        except (ValueError, TypeError):
+            return None
+        o = k.owners
+        if not (o[0] is self._eta_hat and o[1] is self._eta_dot_hat and o[2] is self._y_prev and o[3] is self._varpi):
+            batch, B, n = k.batch, k.inputs[0].shape[0], self.vehicle.n
+            try:  # contiguous full-batch states (after reset, a reference step, or a state set from outside)
+                states = [np.array(np.broadcast_to(a, batch + (w,)), dtype=float)
+                          for a, w in ((self._eta_hat, n), (self._eta_dot_hat, n), (self._y_prev, 6), (self._varpi, n))]
+            except ValueError:
+                return None
+            self._eta_hat, self._eta_dot_hat, self._y_prev, self._varpi = states
+            k.owners = tuple(states)
+            k.states = tuple(a.reshape(B, -1) for a in states)
+        _kern.asmo_update(k.states[2], k.inputs[0], k.inputs[1], k.inputs[2], h, *k.config, *k.params,
+                          k.states[0], k.states[1], k.states[3], *k.outputs, *k.work)
+        self._t_last = t
+        err, eta6, eta_dot6, v1, v2 = k.output_views
+        self._diag = {"varpi_hat": self._varpi, "v1": v1, "v2": v2, "output_error": err}
+        return Estimate(np.array(eta6), np.array(eta_dot6), None, np.array(err))

@@ -148,6 +148,12 @@ class TerminalSlidingModeObserver(_PoseVelocityObserver):
         k2 = _mv(self._L2p, delta) + v2 + _mv(self.T2, v1)
         return k1, k2, {"v1": v1, "v2": v2}
 
+    def _kernel_gains(self):
+        if self.boundary_layer is not None or not all(_is_diagonal(A) for A in (self.L1, self._L2p, self.T2)):
+            return None
+        d = lambda A: np.diagonal(A, axis1=-2, axis2=-1)  # noqa: E731
+        return 1, self.a, d(self.L1), d(self._L2p), d(self.T2), self.b, self.c
+
     def __repr__(self) -> str:
         return (
             f"TerminalSlidingModeObserver(vehicle={self.vehicle.name!r}, dt={self.dt}, a={self.a}, "
