@@ -22,7 +22,9 @@ numba kernel on the hot path; the kernels are tested to reproduce the reference 
 * `clip` — ``np.minimum(np.maximum(x, lo), hi)`` with NaN propagated.
 * `wrap_angle` — `rotations.wrap_angle` for one float (the filters' scalar twin).
 
-`tests/test_kernel_ops.py` checks each against the NumPy expression it replaces.
+`tests/test_kernel_ops.py` checks each against the NumPy expression it replaces. The kernels
+compile with ``error_model="numpy"``: a division by zero gives ±inf or NaN as in NumPy, not
+an exception.
 """
 
 from __future__ import annotations
@@ -38,7 +40,7 @@ from .filters import _wrap_scalar as wrap_angle
 __all__ = ["dot", "dot_seq", "dot_fma", "fma", "sign", "power", "sig", "clip", "wrap_angle"]
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def dot(a, b, n):
     """Σ aᵢbᵢ (i < n) as ``np.einsum`` sums a contiguous axis (module docstring)."""
     l0 = 0.0
@@ -72,7 +74,7 @@ def fma(typingctx, x, y, z):
     return sig_, codegen
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def dot_fma(a, b, n):
     """Σ aᵢbᵢ (i < n), one fused multiply–add per term from i = 0 (an entry of ``np.matmul``)."""
     acc = 0.0
@@ -81,7 +83,7 @@ def dot_fma(a, b, n):
     return acc
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def dot_seq(a, b, n):
     """Σ aᵢbᵢ (i < n) summed in order from 0 (einsum over a strided axis)."""
     acc = 0.0
@@ -90,7 +92,7 @@ def dot_seq(a, b, n):
     return acc
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def sign(x):
     """np.sign for one float."""
     if x > 0.0:
@@ -102,7 +104,7 @@ def sign(x):
     return x
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def power(x, a, scalar):
     """x ** a as NumPy evaluates it for an array x and a scalar (``scalar``) or array exponent a."""
     if scalar:
@@ -115,13 +117,13 @@ def power(x, a, scalar):
     return x**a
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def sig(x, a, scalar):
     """sig^a(x) = |x|^a sign(x), as ``np.abs(x) ** a * np.sign(x)`` (`power` semantics)."""
     return power(abs(x), a, scalar) * sign(x)
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def clip(x, lo, hi):
     """np.minimum(np.maximum(x, lo), hi) for one float (NaN anywhere gives NaN)."""
     if x != x or lo != lo:

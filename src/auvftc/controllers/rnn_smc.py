@@ -56,6 +56,11 @@ step), ``F_hat`` (F̂₁ + Ψ̂), ``F_hat_network`` (F̂₁), ``eta_R`` (active 
 saturation correction δ of η_R), ``saturated`` (1 if the command saturated a thruster) and
 the Frobenius norms ``norm_W``, ``norm_alpha``, ``norm_beta``, ``norm_gamma``.
 
+Compiled step: `step` runs `controllers.rnn_smc_kernel.rnn_smc_step` (numba) over the states
+and the parameters broadcast to (B, ·) at `reset`, after the reference model; the NumPy
+implementation is `_step_reference`, which also takes any step whose inputs do not fit the
+batch of `reset`. Both give the same commands, states and diagnostics.
+
 Nominal model: only the nominal inertia M̂_η of the current-free inertial model (the drift,
 current included, is the network's estimate F̂), as its papers write. Only the true plant
 uses Fossen's relative-motion model (`auvftc.vehicle.model`).

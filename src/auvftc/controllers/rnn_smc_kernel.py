@@ -16,8 +16,10 @@ context (Q̄, ȳ) ← (Q, F̂₁) and ĥ, all in place, and writes the step's ou
 diagnostics into the caller's arrays. Every parameter arrives broadcast to (B, ·); the
 integer ``mode`` selects the variant (see `MODE`). Nothing is allocated per call: the
 workspaces come from the caller. The operation order is the reference's, including the
-summation order of ``np.einsum`` (`kernel_ops.dot`) and of ``np.sum`` (pairwise, `_sumsq`),
-so the kernel reproduces the reference bit for bit (`tests/controllers/test_rnn_smc_kernel.py`).
+summation order of ``np.einsum`` (`kernel_ops.dot`) and of ``np.sum`` (pairwise, `_pairwise_sumsq`),
+so the kernel reproduces the reference bit for bit for a single run; for a batch the
+reference's einsum sums its non-contiguous batched weights in another order, a last-bit
+difference (`tests/controllers/test_rnn_smc_kernel.py`).
 """
 
 from __future__ import annotations
@@ -52,13 +54,13 @@ def diag_layout(n: int, n_out: int) -> dict[str, slice | int]:
 X_POSE, X_ANGLE, X_SIN, X_COS, X_VELOCITY = 0, 1, 2, 3, 4
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _sq(A, k, c):
     v = A[k // c, k % c]
     return v * v
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _pairwise_sumsq(A, r, c):
     n = r * c
     if n < 8:
@@ -86,7 +88,7 @@ def _pairwise_sumsq(A, r, c):
     return res
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def rnn_smc_step(
     eta, eta_dot, r_eta, r_eta_dot, r_eta_ddot,  # (B, 6) inputs
     dofs, is_angle, active6, x_kind, x_dof, mode, dt, h_exp, scalar_alpha,  # configuration

@@ -26,7 +26,7 @@ from ..kernel_ops import dot, fma, sig, sign, wrap_angle
 __all__ = ["asmo_update", "pose_velocity_update"]
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, inline="always", error_model="numpy")
 def _input_gain(eta, b, active6, dofs, Mb, J6, G):
     """G = J_s(η) M̂_s⁻¹B_s (n×m) at row b of eta (B, 6), inactive DOFs of η masked (`observers.base.input_gain`)."""
     phi = eta[b, 3] if active6[3] else 0.0
@@ -52,7 +52,7 @@ def _input_gain(eta, b, active6, dofs, Mb, J6, G):
             G[i, j] = acc
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def asmo_update(
     y_prev, y, u, lumped, h,  # (B, 6), (B, 6), (B, m), (B, n), period
     dofs, is_angle, active6, Mb, any_dz, vartheta, a2,  # configuration
@@ -97,7 +97,7 @@ def asmo_update(
             eta_dot6[b, dofs[i]] = eta_dot_hat[b, i]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def pose_velocity_update(
     y_meas, y_state, u, lumped, h,  # (B, 6) new pose, (B, n) pose of the last call, (B, m), (B, n), period
     dofs, is_angle, active6, Mb, kind, a,  # configuration: kind 0 high-gain, 1 terminal SMO

@@ -66,6 +66,10 @@ Departures common to both (stated):
 * Seed 001 only: optional dead zone ``adaptation_deadzone`` on the ϖ̂ law (default 0 = paper):
   with measurement noise |Δ₁| never vanishes and ϖ̂ would grow without bound.
 
+Compiled update: `AdaptiveSlidingModeObserver` steps by `observers.kernels.asmo_update` (numba)
+when the controller's F̂ is given and h > 0; `_update_reference` is the NumPy implementation
+(and the path of every other call, and of `SlidingModeObserver`).
+
 Nominal model: the controller's F̂ or the current-free inertial model
 (`nominal_acceleration`), as their papers write; the current is part of the lumped term.
 Only the true plant uses Fossen's relative-motion model (`auvftc.vehicle.model`).
