@@ -176,3 +176,18 @@ def test_inputs_the_kernel_does_not_cover_fall_back_to_the_reference(odin):
     finally:
         rnn_smc_kernel.rnn_smc_step = real
     assert calls == []
+
+
+def test_per_run_exponents_of_a_merged_batch(odin):
+    """Exponents stacked per run, (B, 1) as `scenario.batch` merges them: NumPy's pow for every run
+    (2.0 and 0.5 included, which a scalar exponent would send to x·x and √x)."""
+    B = 4
+    expo = np.array([[2.4], [2.0], [0.5], [3.0]])
+    alpha = np.array([[5 / 7], [0.5], [0.9], [0.6]])
+
+    def make():
+        c = RNNIntegralSMC(odin, DT, phi=0.001, freeze_under_saturation="all")
+        c.h_exponent = expo
+        c.reaching.alpha = alpha
+        return c
+    _compare(make, (B,), steps=30, seed=8, exact=False)

@@ -65,3 +65,12 @@ def test_without_the_controllers_estimate_the_reference_runs(odin):
     y, u, _ = inputs(rng, (), odin.m, odin.n, 1, DT)
     ea, eb = a.update(DT, y, u), b._update_reference(DT, y, u)
     np.testing.assert_array_equal(ea.eta_dot, eb.eta_dot)
+
+
+def test_per_run_exponents_of_a_merged_batch(odin):
+    def make():
+        o = AdaptiveSlidingModeObserver(odin, DT)
+        o.vartheta = np.array([[0.8], [0.75], [1.0], [0.6]])
+        o._a2 = 2.0 * o.vartheta - 1.0
+        return o
+    compare(make, kernels, "asmo_update", (4,), STATES, steps=60, seed=6, exact=False)

@@ -44,3 +44,11 @@ def test_boundary_layer_uses_the_reference(odin):
     obs = TerminalSlidingModeObserver(odin, DT, boundary_layer=0.05)
     obs.reset(0.0, np.zeros(6))
     assert obs._kernel is None
+
+
+def test_per_run_exponent_of_a_merged_batch(odin):
+    def make():
+        o = TerminalSlidingModeObserver(odin, DT)
+        o.a = np.array([[0.5], [0.8], [1.0]])
+        return o
+    compare(make, kernels, "pose_velocity_update", (3,), STATES, steps=60, seed=6, dt=DT, exact=False)

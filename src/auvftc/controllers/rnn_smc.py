@@ -382,6 +382,7 @@ class _RNNSMC:
             return np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), batch + (width,))).reshape(B, width)
 
         robust, h_mode, lam_h, phi, K = self._kernel_modes()
+        h_exp = getattr(self, "h_exponent", 1.0)
         bound = 0 if self.h_bound is None else (1 if isinstance(self._h_interval()[1], float) else 2)  # [−h̄, 0] or [−h̄, h̄]
         mode = np.zeros(6, dtype=np.int64)
         mode[:] = (1 if self._law == "taylor" else 0, robust, h_mode, reaching,
@@ -405,8 +406,9 @@ class _RNNSMC:
         k = SimpleNamespace(
             batch=batch, B=B, owners=(None,) * 5, layout=layout, width=3 * n + n_out + 5,
             config=(dofs, is_angle, active6, np.array([p[0] for p in plan], dtype=np.int64),
-                    np.array([p[1] for p in plan], dtype=np.int64), mode, self.dt, float(getattr(self, "h_exponent", 1.0)),
-                    np.ndim(ralpha) == 0),  # a 0-d exponent takes NumPy's scalar-power paths (kernel_ops.power)
+                    np.array([p[1] for p in plan], dtype=np.int64), mode, self.dt,
+                    # a scalar exponent takes NumPy's scalar-power paths, a per-run one (merged batch) pow
+                    rows(h_exp, n), np.ndim(h_exp) == 0, np.ndim(ralpha) == 0),
             params=(rows(self.surface.K_p, n), rows(self.surface.K_i, n), rows(self.surface.K_d, n), rows(rk1, n),
                     rows(rk2, n), rows(ralpha, n),
                     np.concatenate([rows(np.asarray(self.rates[name], dtype=float)[..., None], 1) for name in self._rate_names], axis=1),

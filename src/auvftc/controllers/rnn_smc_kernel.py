@@ -91,7 +91,7 @@ def _pairwise_sumsq(A, r, c):
 @nb.njit(cache=True, error_model="numpy")
 def rnn_smc_step(
     eta, eta_dot, r_eta, r_eta_dot, r_eta_ddot,  # (B, 6) inputs
-    dofs, is_angle, active6, x_kind, x_dof, mode, dt, h_exp, scalar_alpha,  # configuration
+    dofs, is_angle, active6, x_kind, x_dof, mode, dt, h_exp, scalar_h, scalar_alpha,  # configuration
     Kp, Ki, Kd, rk1, rk2, ralpha, rates, lam_h, phi, K, h_leak, h_bound, Msym, P, u_min, u_max,  # parameters
     integral, W, alpha, beta, gamma, Q_prev, y_prev, h_hat,  # states (in place)
     u, u_sat, diag,  # outputs
@@ -219,7 +219,7 @@ def rnn_smc_step(
                 hr = -lam_h[b, i] * sp
             else:
                 a_ = abs(sp)
-                hr = -lam_h[b, i] * power(a_, h_exp, True) if a_ > phi[b, i] else 0.0
+                hr = -lam_h[b, i] * power(a_, h_exp[b, i], scalar_h) if a_ > phi[b, i] else 0.0
             hr = hr - h_leak[b, i] * h0
             if freeze != 0 and sat:
                 hr = 0.0

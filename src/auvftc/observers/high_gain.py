@@ -216,8 +216,9 @@ class _PoseVelocityObserver:
         k = SimpleNamespace(
             batch=batch, owners=(None,) * 4,
             inputs=(np.zeros((B, 6)), np.zeros((B, m)), np.zeros((B, n))),
-            config=(v.dofs_index.astype(np.int64), is_angle, active6, np.ascontiguousarray(v._minv_b, dtype=float), kind, a),
-            params=tuple(rows(g) for g in diagonals),
+            config=(v.dofs_index.astype(np.int64), is_angle, active6, np.ascontiguousarray(v._minv_b, dtype=float), kind,
+                    np.ndim(a) == 0),  # a per-run exponent (merged batch) is NumPy's pow, a scalar one its scalar paths
+            params=(rows(a),) + tuple(rows(g) for g in diagonals),
             outputs=(np.zeros((B, 6)), np.zeros((B, 6)), np.zeros((B, n)), np.zeros((B, n))),
             work=(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((1, 6)), np.zeros((6, 6)), np.zeros((n, m))),
         )

@@ -55,8 +55,8 @@ def _input_gain(eta, b, active6, dofs, Mb, J6, G):
 @nb.njit(cache=True, error_model="numpy")
 def asmo_update(
     y_prev, y, u, lumped, h,  # (B, 6), (B, 6), (B, m), (B, n), period
-    dofs, is_angle, active6, Mb, any_dz, vartheta, a2,  # configuration
-    K1, T2, L1, L2, rho2, kappa, alpha_varpi, delta, dz,  # parameters (B, n[, n])
+    dofs, is_angle, active6, Mb, any_dz, scalar_vt, scalar_a2,  # configuration
+    K1, T2, L1, L2, rho2, kappa, alpha_varpi, delta, dz, vartheta, a2,  # parameters (B, n[, n])
     eta_hat, eta_dot_hat, varpi,  # states (B, n), in place; y_prev is set to y
     err, eta6, eta_dot6, v1, v2,  # outputs
     d1, sv, model, J6, G,  # workspaces
@@ -71,13 +71,13 @@ def asmo_update(
         _input_gain(y_prev, b, active6, dofs, Mb, J6, G)
         for i in range(n):
             model[i] = lumped[b, i] + dot(G[i], u[b], m)
-            sv[i] = sig(d1[i], vartheta, True)
+            sv[i] = sig(d1[i], vartheta[b, i], scalar_vt)
         for i in range(n):
             x = d1[i]
             v1[b, i] = dot(K1[b, i], sv, n)
             d = delta[b, i]
             sg = x / (abs(x) + d) if d > 0.0 else sign(x)
-            v2[b, i] = rho2[b, i] * sig(x, a2, True) + (alpha_varpi[b, i] + varpi[b, i]) * sg
+            v2[b, i] = rho2[b, i] * sig(x, a2[b, i], scalar_a2) + (alpha_varpi[b, i] + varpi[b, i]) * sg
             ax = abs(x)
             if any_dz and not ax > dz[b, i]:
                 ax = 0.0
@@ -100,8 +100,8 @@ def asmo_update(
 @nb.njit(cache=True, error_model="numpy")
 def pose_velocity_update(
     y_meas, y_state, u, lumped, h,  # (B, 6) new pose, (B, n) pose of the last call, (B, m), (B, n), period
-    dofs, is_angle, active6, Mb, kind, a,  # configuration: kind 0 high-gain, 1 terminal SMO
-    K1, K2, T2, bgain, cgain,  # diagonal gains (B, n): k₁ = K₁Δ, k₂ = K₂Δ (+ the terminal terms)
+    dofs, is_angle, active6, Mb, kind, scalar_a,  # configuration: kind 0 high-gain, 1 terminal SMO
+    a, K1, K2, T2, bgain, cgain,  # exponent and diagonal gains (B, n): k₁ = K₁Δ, k₂ = K₂Δ (+ the terminal terms)
     eta, eta_dot, err,  # states (B, n), in place (err: Δ₁ at the last call); y_state is set to the new pose
     eta6, eta_dot6, diag1, diag2,  # outputs: the estimate (B, 6) and the injections' diagnostics (B, n)
     acc, k1, k2, pose, J6, G,  # workspaces
@@ -125,7 +125,7 @@ def pose_velocity_update(
                 diag1[b, i] = -k1[i]
                 diag2[b, i] = -k2[i]
             else:  # terminal SMO: v₁ = b sig^a(Δ), v₂ = c sgn(Δ); k₁ = L₁Δ + v₁, k₂ = (L₂ + T₂L₁)Δ + v₂ + T₂v₁
-                w1 = bgain[b, i] * sig(e, a, True)
+                w1 = bgain[b, i] * sig(e, a[b, i], scalar_a)
                 w2 = cgain[b, i] * sign(e)
                 k1[i] = (K1[b, i] * e + 0.0) + w1
                 k2[i] = (K2[b, i] * e + 0.0) + w2 + (T2[b, i] * w1 + 0.0)

@@ -533,9 +533,10 @@ class AdaptiveSlidingModeObserver(_PositionObserverBase):
             batch=batch, owners=(None,) * 4,
             inputs=(np.zeros((B, 6)), np.zeros((B, m)), np.zeros((B, n))),
             config=(v.dofs_index.astype(np.int64), is_angle, active6, np.ascontiguousarray(v._minv_b, dtype=float),
-                    bool(np.any(np.asarray(self.adaptation_deadzone) > 0)), self.vartheta, self._a2),
+                    bool(np.any(np.asarray(self.adaptation_deadzone) > 0)), np.ndim(self.vartheta) == 0, np.ndim(self._a2) == 0),
             params=(rows(self._K1, (n, n)), rows(self.T2), rows(self.L1), rows(self.L2), rows(self.rho2),
-                    rows(self.kappa_alpha), rows(self.alpha_varpi), rows(self.delta), rows(self.adaptation_deadzone)),
+                    rows(self.kappa_alpha), rows(self.alpha_varpi), rows(self.delta), rows(self.adaptation_deadzone),
+                    rows(self.vartheta), rows(self._a2)),  # (exponents per run in a merged batch: pow, not the scalar paths)
             outputs=(np.zeros((B, n)), np.zeros((B, 6)), np.zeros((B, 6)), np.zeros((B, n)), np.zeros((B, n))),
             work=(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((6, 6)), np.zeros((n, m))),
         )
