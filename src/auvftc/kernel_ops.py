@@ -13,13 +13,16 @@ numba kernel on the hot path; the kernels are tested to reproduce the reference 
   multiply–add per term in index order: how the BLAS behind ``np.matmul`` (OpenBLAS on
   x86-64 with FMA) forms each entry of a small matrix product.
 * `dot_seq` — the sequential sum (((0 + a₀b₀) + a₁b₁) + …) that einsum uses when the summed
-  axis is not contiguous (e.g. ``np.swapaxes(W, -1, -2)`` times a vector).
+  axis is not contiguous (e.g. ``np.swapaxes(W, -1, -2)`` times a vector, or a batched
+  sub-block taken by fancy indexing, whose batch axis is innermost); `dot_row` picks one of
+  the two by a flag the caller computes from the reference's strides.
 * `sign` — ``np.sign``: sign(±0) = +0, NaN stays NaN.
 * `power` — ``x ** a``: with an array exponent NumPy calls pow; with a scalar one (a Python
   float, a NumPy scalar or a 0-d array) it takes its fast paths a = 2 → x·x, ½ → √x,
   −1 → 1/x, which differ from pow in the last bit (``scalar`` selects the semantics).
 * `sig` — ``np.abs(x) ** a * np.sign(x)`` (`controllers.sliding.switching.sig`), with `power`.
-* `clip` — ``np.minimum(np.maximum(x, lo), hi)`` with NaN propagated.
+* `clip`, `maximum`, `minimum` — ``np.minimum(np.maximum(x, lo), hi)``, ``np.maximum``,
+  ``np.minimum`` with NaN propagated (Python's ``max``/``min`` do not).
 * `wrap_angle` — `rotations.wrap_angle` for one float (the filters' scalar twin).
 
 `tests/test_kernel_ops.py` checks each against the NumPy expression it replaces. The kernels
@@ -37,7 +40,7 @@ from numba.extending import intrinsic
 
 from .filters import _wrap_scalar as wrap_angle
 
-__all__ = ["dot", "dot_seq", "dot_fma", "fma", "sign", "power", "sig", "clip", "wrap_angle"]
+__all__ = ["dot", "dot_seq", "dot_row", "dot_fma", "fma", "sign", "power", "sig", "clip", "maximum", "minimum", "wrap_angle"]
 
 
 @nb.njit(cache=True, inline="always", error_model="numpy")
@@ -90,6 +93,30 @@ def dot_seq(a, b, n):
     for i in range(n):
         acc = acc + a[i] * b[i]
     return acc
+
+
+@nb.njit(cache=True, inline="always", error_model="numpy")
+def dot_row(a, b, n, sequential):
+    """`dot_seq` if ``sequential`` (the reference sums a strided axis), else `dot`."""
+    if sequential:
+        return dot_seq(a, b, n)
+    return dot(a, b, n)
+
+
+@nb.njit(cache=True, inline="always", error_model="numpy")
+def maximum(a, b):
+    """np.maximum for two floats (NaN in either gives NaN)."""
+    if a >= b or a != a:
+        return a
+    return b
+
+
+@nb.njit(cache=True, inline="always", error_model="numpy")
+def minimum(a, b):
+    """np.minimum for two floats (NaN in either gives NaN)."""
+    if a <= b or a != a:
+        return a
+    return b
 
 
 @nb.njit(cache=True, inline="always", error_model="numpy")

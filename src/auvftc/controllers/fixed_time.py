@@ -74,7 +74,7 @@ FTESO estimates. Only the true plant uses Fossen's relative-motion model
 to B rows, with the parameters broadcast at ``reset`` to (B, n) or (B,) arrays and preallocated
 state, output and work buffers (ξ and â double-buffered). It performs the operations of the
 NumPy formulation `FixedTimeFTSMC._step_reference` in the same order, with NumPy's own summation
-orders and power fast paths (`auvftc.numpy_twins`), so both give the same numbers
+orders and power fast paths (`auvftc.kernel_ops`), so both give the same numbers
 (tests/controllers/test_fixed_time_kernel.py). The reference runs instead for inputs the kernel
 does not cover (a leading shape other than () or the batch's, arrays with the batch axis
 innermost, parameters that do not broadcast).
@@ -89,7 +89,7 @@ import numpy as np
 
 from ..parameters import PerRun, column
 from ..actuators import Allocator
-from ..numpy_twins import einsum_row, maximum, minimum, power
+from ..kernel_ops import dot_row, maximum, minimum, power
 from ..rotations import _j_apply_row, _wrap_scalar
 from ..vehicle.kernel import inertial_row, inertial_scratch
 from ..vehicle.model import VehicleModel
@@ -230,8 +230,8 @@ def _ftsmc_kernel(eta, eta_dot, H, r_eta, r_eta_dot, r_eta_ddot, flags, fast, do
     written, with the diagnostics s, τ_n, Δτ̂ (B, n) and the command u (B, m). ``flags`` =
     (κ-switched, ADS, use Ĥ, radial clamp, generalized actuator, strided: the reference's batched
     DOF-subset arrays have the batch axis innermost, so its einsums add left to right,
-    `numpy_twins.einsum_row`); ``fast`` the size-1 flags of the
-    exponents r₁, r₂, r₀, λ₁, λ₂ (reaching law), λ₁, λ₂ (ADS) and λ₂ (c), `numpy_twins.power`.
+    `kernel_ops.dot_row`); ``fast`` the size-1 flags of the
+    exponents r₁, r₂, r₀, λ₁, λ₂ (reaching law), λ₁, λ₂ (ADS) and λ₂ (c), `kernel_ops.power`.
     """
     kappa, ads, use_H, clamp, generalized, seq = flags[0], flags[1], flags[2], flags[3], flags[4], flags[5]
     f_r1, f_r2, f_r0, f_l1r, f_l2r, f_l1a, f_l2a, f_l2c = fast[0], fast[1], fast[2], fast[3], fast[4], fast[5], fast[6], fast[7]
@@ -298,19 +298,19 @@ def _ftsmc_kernel(eta, eta_dot, H, r_eta, r_eta_dot, r_eta_ddot, flags, fast, do
                 CDs[i, j] = Ce[dofs[i], dofs[j]] + De[dofs[i], dofs[j]]
             ex[i] = edt[dofs[i]]
         for i in range(n):
-            t6[dofs[i]] = einsum_row(Ms[i], acc, n, seq) + einsum_row(CDs[i], ex, n, seq) + ge[dofs[i]]
+            t6[dofs[i]] = dot_row(Ms[i], acc, n, seq) + dot_row(CDs[i], ex, n, seq) + ge[dofs[i]]
         _j_apply_row(m6, t6, o6, True)
         for i in range(n):
             tau_n[b, i] = o6[dofs[i]]
         # allocation, and the saturation excess Δτ̂ = B_s(sat(u) − u)
         Pb = _row(P, b)
         for k in range(m):
-            uk = einsum_row(Pb[k], tau_n[b], n, seq)
+            uk = dot_row(Pb[k], tau_n[b], n, seq)
             u[b, k] = uk
             ex[k] = minimum(maximum(uk, umin[k]), umax[k]) - uk
         any_dtau = False
         for i in range(n):
-            v = ex[i] if generalized else einsum_row(Bs[i], ex, m, seq)
+            v = ex[i] if generalized else dot_row(Bs[i], ex, m, seq)
             dtau[b, i] = v
             if v != 0.0:
                 any_dtau = True
@@ -332,7 +332,7 @@ def _ftsmc_kernel(eta, eta_dot, H, r_eta, r_eta_dot, r_eta_ddot, flags, fast, do
                 cs = 0.0
                 nd = 0.0
                 for i in range(n):
-                    cs += abs(einsum_row(MinvT[i], sd, n, seq) * dtau[b, i])
+                    cs += abs(dot_row(MinvT[i], sd, n, seq) * dtau[b, i])
                     nd += dtau[b, i] * dtau[b, i]
                 c = cs + varpi[b] * power(np.sqrt(nd), lam2c[b] + 1.0, f_l2c)
                 if rx < mu1[b]:
@@ -541,7 +541,7 @@ class FixedTimeFTSMC:
             per_run = tuple(run(p) for p in (self.k_A, self.epsilon_2, self.varpi, self.lambda_2, self.mu_1, self.mu_2))
             P = np.asarray(self.allocate.matrix, dtype=float)
             if P.strides[-1] != P.itemsize or self._Bs.strides[-1] != self._Bs.itemsize:
-                return  # strided matrices: the reference's einsums add in another order (numpy_twins)
+                return  # strided matrices: the reference's einsums add in another order (kernel_ops)
             P = np.ascontiguousarray(P[None] if P.ndim == 2 else np.broadcast_to(P, batch + P.shape[-2:]).reshape((B,) + P.shape[-2:]))
         except ValueError:
             return  # parameters that do not broadcast to the state: the reference path reports or handles it

@@ -14,7 +14,7 @@ the true plant uses Fossen's relative-motion model (`auvftc.vehicle.model`).
 flattened to B rows, with the parameters broadcast at ``reset`` to (B, n) or (B,) arrays and the
 state updated in place. It performs the operations of the NumPy formulation
 `AdaptiveFiniteTimeESO._update_reference` in the same order, with NumPy's own summation orders
-and power fast paths (`auvftc.numpy_twins`), so both give the same numbers
+and power fast paths (`auvftc.kernel_ops`), so both give the same numbers
 (tests/observers/test_fteso_kernel.py). The reference runs instead for inputs the kernel does
 not cover (a leading shape other than () or the batch's, arrays with the batch axis innermost,
 parameters that do not broadcast).
@@ -28,7 +28,7 @@ import numba as nb
 import numpy as np
 
 from ..controllers.sliding.switching import sig, sig_layer_scalar
-from ..numpy_twins import einsum_dot, einsum_row, minimum
+from ..kernel_ops import dot, dot_row, minimum
 from ..parameters import PerRun, number, per_dof
 from ..rotations import _j_apply_row, _wrap_scalar, body_to_inertial, wrap_angle
 from ..vehicle.kernel import inertial_row, inertial_scratch
@@ -111,8 +111,8 @@ def _fteso_kernel(y, u, h, flags, fast, dofs, active, angle, A, C1, C2, C3, C4, 
     measured pose (B, 6) and the velocity estimate η̇̂ (B, 6) written. ``flags`` = (velocity
     measured, difference velocity, proof scaling, R capped, strided, B strided): strided = the
     reference's batched DOF-subset arrays have the batch axis innermost, B strided = the thruster
-    matrix is not C-ordered; np.einsum then adds left to right (`numpy_twins.einsum_row`).
-    ``fast``: the size-1 flags of β₁, β₂ (`numpy_twins.power`).
+    matrix is not C-ordered; np.einsum then adds left to right (`kernel_ops.dot_row`).
+    ``fast``: the size-1 flags of β₁, β₂ (`kernel_ops.power`).
     """
     measured, difference, proof, capped, seq, seq_B = flags[0], flags[1], flags[2], flags[3], flags[4], flags[5]
     fast1, fast2 = fast[0], fast[1]
@@ -153,13 +153,13 @@ def _fteso_kernel(y, u, h, flags, fast, dofs, active, angle, A, C1, C2, C3, C4, 
             for j in range(6):
                 nu6[j] = 0.0
             for i in range(n):
-                nu6[dofs[i]] = einsum_row(CDs[i], x2[b], n, seq) + ge[dofs[i]]
+                nu6[dofs[i]] = dot_row(CDs[i], x2[b], n, seq) + ge[dofs[i]]
             _j_apply_row(f6, nu6, o6, True)
             ub = _row(u, b)
             for j in range(6):
-                body[j] = einsum_row(Bthr[j], ub, m, seq_B) - o6[j]
+                body[j] = dot_row(Bthr[j], ub, m, seq_B) - o6[j]
             for j in range(6):
-                nu6[j] = einsum_dot(M_inv[j], body, 6)
+                nu6[j] = dot(M_inv[j], body, 6)
             _j_apply_row(f6, nu6, o6, False)
             for i in range(n):
                 acc[i] = o6[dofs[i]]

@@ -38,7 +38,7 @@ from typing import Literal, Protocol, runtime_checkable
 import numba as nb
 import numpy as np
 
-from ...numpy_twins import maximum, power, sign as _sign
+from ...kernel_ops import maximum, power, sign as _sign
 
 __all__ = [
     "Switching",
@@ -120,7 +120,7 @@ def sig(x: np.ndarray, a, delta=None) -> np.ndarray:
 def sig_scalar(x, a, fast):
     """`sig` for one float in a compiled kernel, bit for bit: |x|^a sign(x).
 
-    ``fast``: the reference's exponent had size 1 (NumPy's power fast paths, `numpy_twins.power`).
+    ``fast``: the reference's exponent had size 1 (NumPy's power fast paths, `kernel_ops.power`).
     """
     return power(abs(x), a, fast) * _sign(x)
 

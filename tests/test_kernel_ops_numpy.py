@@ -1,4 +1,4 @@
-"""The scalar twins of NumPy operations (auvftc.numpy_twins) give NumPy's results bit for bit."""
+"""The scalar twins of NumPy operations (auvftc.kernel_ops) give NumPy's results bit for bit."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numba as nb
 import numpy as np
 import pytest
 
-from auvftc.numpy_twins import einsum_dot, maximum, minimum, power, sequential_dot, sign
+from auvftc.kernel_ops import dot, maximum, minimum, power, dot_seq, sign
 
 
 @nb.njit
@@ -27,14 +27,14 @@ def _elementwise(x, y, out):
 def _matvec(A, x, out):
     for b in range(A.shape[0]):
         for i in range(A.shape[1]):
-            out[b, i] = einsum_dot(A[b, i], x[b], A.shape[2])
+            out[b, i] = dot(A[b, i], x[b], A.shape[2])
 
 
 @nb.njit
 def _matvec_sequential(A, x, out):
     for b in range(A.shape[0]):
         for i in range(A.shape[1]):
-            out[b, i] = sequential_dot(A[b, i], x[b], A.shape[2])
+            out[b, i] = dot_seq(A[b, i], x[b], A.shape[2])
 
 
 @pytest.fixture(scope="module")
