@@ -131,6 +131,11 @@ def number(name: str, value: Any, *, gt: float | None = None, ge: float | None =
     ValueError ``"<name>: must be ..., got <value>"`` (the parameter name first, so the
     builder can point at the key).
     """
+    if isinstance(value, (float, int)) and not isinstance(value, bool):  # the common case, also on per-step paths
+        x = float(value)
+        if (math.isfinite(x) and (gt is None or x > gt) and (ge is None or x >= ge)
+                and (lt is None or x < lt) and (le is None or x <= le)):
+            return x
     if isinstance(value, (bool, np.bool_, str, bytes)) or value is None:
         raise ValueError(f"{name}: must be a number, got {value!r}")
     if _is_real(value) or (isinstance(value, np.ndarray) and value.ndim == 0):
