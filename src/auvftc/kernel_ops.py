@@ -40,7 +40,7 @@ from numba.extending import intrinsic
 
 from .filters import _wrap_scalar as wrap_angle
 
-__all__ = ["dot", "dot_seq", "dot_row", "dot_fma", "fma", "sign", "power", "sig", "clip", "maximum", "minimum", "wrap_angle"]
+__all__ = ["batch_rows", "dot", "dot_seq", "dot_row", "dot_fma", "fma", "sign", "power", "sig", "clip", "maximum", "minimum", "wrap_angle"]
 
 
 @nb.njit(cache=True, inline="always", error_model="numpy")
@@ -160,3 +160,20 @@ def clip(x, lo, hi):
     if y != y or hi != hi:
         return y + hi
     return y if y <= hi else hi
+
+
+def batch_rows(x, width: int, batch: tuple):
+    """An input x (..., width) as the (1 or B, width) rows a kernel reads, or None (not covered).
+
+    Covered: a leading shape () or `batch` (B = prod(batch)) with C-ordered rows; an array with
+    the batch axis innermost is not, because the NumPy reference's einsums sum it in another
+    order (the caller then takes its reference path).
+    """
+    x = np.asarray(x, dtype=float)
+    if x.shape == (width,):
+        return x.reshape(1, width)
+    if x.shape == tuple(batch) + (width,):
+        x2 = x.reshape(-1, width)
+        if x2.shape[0] == 1 or x2.strides[0] >= x2.strides[1]:
+            return x2
+    return None

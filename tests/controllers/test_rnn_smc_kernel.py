@@ -19,7 +19,8 @@ from auvftc.rotations import body_to_inertial
 from auvftc.simulation import Feedback
 from auvftc.vehicle import load_vehicle
 
-RTOL = 1e-12
+from _kernel_equality import close as _close  # noqa: E402
+
 DT = 0.01
 
 
@@ -38,20 +39,6 @@ def _inputs(rng, batch, scale):
     r = RefSample(eta + rng.normal(0.0, 0.2, eta.shape), rng.normal(0.0, 0.5, eta.shape), rng.normal(0.0, 1.0, eta.shape))
     return fb, r
 
-
-def _close(a, b, what, worst, exact):
-    """Equal to RTOL relative to the largest magnitude of the quantity (bit for bit when ``exact``)."""
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    assert a.shape == b.shape, what
-    assert np.array_equal(np.isnan(a), np.isnan(b)), what
-    if exact:
-        np.testing.assert_array_equal(a, b, err_msg=what)
-        return
-    with np.errstate(invalid="ignore"):
-        d = np.where(a == b, 0.0, np.abs(a - b))
-    rel = np.nanmax(d, initial=0.0) / max(np.nanmax(np.abs(a), initial=0.0), 1e-300)
-    worst[0] = max(worst[0], rel)
-    assert rel <= RTOL, f"{what}: relative difference {rel:.3g}"
 
 
 def _compare(make, batch, steps=150, seed=0, scale=0.3, exact=True):

@@ -89,7 +89,7 @@ import numpy as np
 
 from ..parameters import PerRun, column
 from ..actuators import Allocator
-from ..kernel_ops import dot_row, maximum, minimum, power
+from ..kernel_ops import batch_rows, dot_row, maximum, minimum, power
 from ..rotations import _j_apply_row, _wrap_scalar
 from ..vehicle.kernel import inertial_row, inertial_scratch
 from ..vehicle.model import VehicleModel
@@ -580,19 +580,8 @@ class FixedTimeFTSMC:
         self._kernel = _ftsmc_kernel
 
     def _rows(self, x, width: int):
-        """x (..., width) as (1 or B, width) with C-ordered rows, or None (not covered: reference path).
-
-        Covered: a leading shape () or the batch's. Rows must be C-ordered because the reference's
-        einsums add in another order over arrays with the batch axis innermost.
-        """
-        x = np.asarray(x, dtype=float)
-        if x.shape == (width,):
-            return x.reshape(1, width)
-        if x.shape == self._kbatch + (width,):
-            x2 = x.reshape(self._kB, width)
-            if self._kB == 1 or x2.strides[0] >= x2.strides[1]:
-                return x2
-        return None
+        """x (..., width) as kernel rows, or None: the reference path (`kernel_ops.batch_rows`)."""
+        return batch_rows(x, width, self._kbatch)
 
     def _step_kernel(self, feedback, ref) -> np.ndarray | None:
         """The compiled step (same results as `_step_reference`); None if the inputs are not covered."""

@@ -28,7 +28,7 @@ import numba as nb
 import numpy as np
 
 from ..controllers.sliding.switching import sig, sig_layer_scalar
-from ..kernel_ops import dot, dot_row, minimum
+from ..kernel_ops import batch_rows, dot, dot_row, minimum
 from ..parameters import PerRun, number, per_dof
 from ..rotations import _j_apply_row, _wrap_scalar, body_to_inertial, wrap_angle
 from ..vehicle.kernel import inertial_row, inertial_scratch
@@ -496,15 +496,9 @@ class AdaptiveFiniteTimeESO:
         self._kviews = tuple(st[k].reshape(B, n) for k in ("x1", "y_sel", "x2", "z1_hat", "z2_hat")) + (
             st["R"].reshape(B), st["e1"].reshape(B, n), st["adapting"].reshape(B), em.reshape(B, 6), self._keta_dot)
 
-    def _rows(self, x: np.ndarray, width: int):
-        """x (..., width) as (1 or B, width) with C-ordered rows, or None (not covered: reference path)."""
-        if x.shape == (width,):
-            return x.reshape(1, width)
-        if x.shape == self._kbatch + (width,):
-            x2 = x.reshape(self._kB, width)
-            if self._kB == 1 or x2.strides[0] >= x2.strides[1]:
-                return x2
-        return None
+    def _rows(self, x, width: int):
+        """x (..., width) as kernel rows, or None: the reference path (`kernel_ops.batch_rows`)."""
+        return batch_rows(x, width, self._kbatch)
 
     def _update_kernel(self, t: float, h: float, y, u) -> Estimate | None:
         """The compiled update (same results as `_update_reference`); None if the inputs are not covered."""
